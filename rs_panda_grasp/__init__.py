@@ -1,0 +1,15 @@
+"""rs_panda_grasp: robosuite tasks in which a Panda learns to grasp and lift objects.
+
+Importing the package registers our composite controller, every task in robosuite's
+env registry (``robosuite.make("PandaGraspCube", robots="Panda")``) and the matching
+gymnasium ids (``gymnasium.make("rs_panda_grasp/PandaGraspCube-v0")``).
+"""
+
+from rs_panda_grasp import controllers  # noqa: F401  (registers PAPER_JOINT_VELOCITY)
+from rs_panda_grasp.tasks import TASKS  # noqa: F401  (registers the robosuite envs)
+from rs_panda_grasp.gym_env import GraspGymEnv, register_gymnasium_envs
+
+register_gymnasium_envs()
+
+__version__ = "0.1.0"
+__all__ = ["GraspGymEnv", "TASKS", "register_gymnasium_envs"]

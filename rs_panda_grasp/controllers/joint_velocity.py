@@ -1,0 +1,280 @@
+"""The paper's joint-velocity controller (Eq. 9-10) and its robosuite plumbing.
+
+    tau = M(q) k_v (qdot_ref - qdot) + C(q, qdot) + g(q) + tau_f
+
+``C + g`` is MuJoCo's ``qfrc_bias``; ``M(q) v`` comes from ``mj_mulM`` (the joint
+armature included); ``tau_f`` compensates the model's viscous joint damping
+(``dof_damping * qdot``) and, as a feed-forward on the commanded direction, its dry
+friction (``dof_frictionloss * tanh(qdot_ref / friction_smoothing)``). Feeding dry
+friction forward on the *reference* rather than the measured velocity keeps the loop
+stable: a term in ``tanh(qdot / eps)`` would act as a large negative damping around
+zero velocity, far larger than joint 7's ``M k_v`` of about 0.07 N m s/rad.
+
+The reference is linearly interpolated between policy steps: with ``n`` physics
+substeps per policy step, substep ``k = 1..n`` uses ``ref_prev + k/n (ref_new - ref_prev)``,
+so the new reference is reached at the end of the policy interval.
+
+Two entry points share one implementation (:class:`JointVelocityLaw`):
+
+* our task's lean step path calls the law directly on raw MuJoCo buffers;
+* robosuite's generic ``Robot.control`` path goes through the registered composite
+  controller ``PAPER_JOINT_VELOCITY`` (config: ``paper_joint_velocity.json``).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import pathlib
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+from robosuite.controllers import controller_factory
+from robosuite.controllers.composite.composite_controller import (
+    CompositeController,
+    register_composite_controller,
+)
+from robosuite.controllers.parts.controller import Controller
+
+#: The paper's proportional velocity gains, joints 1..7 (Section 4.1.1).
+PAPER_KV: tuple[float, ...] = (8.0, 7.0, 6.0, 4.0, 2.0, 0.5, 0.1)
+#: Reference joint velocity, rad/s, commanded by an action of +-1. The paper's actions
+#: are reference velocities in [-1, 1] (rad/s); Franka's own limits are 2.175 rad/s
+#: (joints 1-4) and 2.61 rad/s (joints 5-7), so the default stays inside them.
+DEFAULT_MAX_JOINT_VELOCITY: tuple[float, ...] = (1.0,) * 7
+#: Velocity scale (rad/s) of the smooth sign used for dry-friction feed-forward.
+DEFAULT_FRICTION_SMOOTHING: float = 0.01
+
+CONFIG_PATH = pathlib.Path(__file__).with_name("paper_joint_velocity.json")
+
+
+def _as_vector(values: float | Sequence[float], n: int, name: str) -> np.ndarray:
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must be a scalar or have {n} entries, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr.tolist()}")
+    return arr
+
+
+def finger_targets(grip_action: float, ctrl_low: np.ndarray, ctrl_high: np.ndarray) -> np.ndarray:
+    """Map a gripper command in [-1, 1] (-1 fully open, +1 fully closed) to finger position targets.
+
+    For each finger actuator the closed end of its control range is the one nearer zero.
+    """
+    a = min(1.0, max(-1.0, float(grip_action)))
+    closed = np.where(np.abs(ctrl_low) < np.abs(ctrl_high), ctrl_low, ctrl_high)
+    opened = np.where(np.abs(ctrl_low) < np.abs(ctrl_high), ctrl_high, ctrl_low)
+    return closed + 0.5 * (1.0 - a) * (opened - closed)
+
+
+class JointVelocityLaw:
+    """Computes the paper's arm torques on raw MuJoCo structures, with no per-step allocation."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        dof_indices: Sequence[int],
+        actuator_indices: Sequence[int],
+        n_substeps: int,
+        kv: Sequence[float] = PAPER_KV,
+        max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
+        friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
+    ) -> None:
+        self.model = model
+        self.dof = np.asarray(dof_indices, dtype=np.int64)
+        self.actuators = np.asarray(actuator_indices, dtype=np.int64)
+        n = len(self.dof)
+        if len(self.actuators) != n:
+            raise ValueError(f"{n} joints but {len(self.actuators)} actuators")
+        if n_substeps < 1:
+            raise ValueError(f"n_substeps must be >= 1, got {n_substeps}")
+        self.n = n
+        self.n_substeps = int(n_substeps)
+        self.kv = _as_vector(kv, n, "kv")
+        self.max_joint_velocity = _as_vector(max_joint_velocity, n, "max_joint_velocity")
+        if np.any(self.max_joint_velocity <= 0):
+            raise ValueError(f"max_joint_velocity must be positive, got {self.max_joint_velocity.tolist()}")
+        if friction_smoothing <= 0:
+            raise ValueError(f"friction_smoothing must be positive, got {friction_smoothing}")
+        self.friction_smoothing = float(friction_smoothing)
+        self.damping = model.dof_damping[self.dof].copy()
+        self.frictionloss = model.dof_frictionloss[self.dof].copy()
+        self.torque_low = model.actuator_ctrlrange[self.actuators, 0].copy()
+        self.torque_high = model.actuator_ctrlrange[self.actuators, 1].copy()
+        self._vec = np.zeros(model.nv)
+        self._mv = np.zeros(model.nv)
+        self.ref_prev = np.zeros(n)
+        self.ref_goal = np.zeros(n)
+        self.reference = np.zeros(n)
+        self.substep = self.n_substeps
+        self.torques = np.zeros(n)
+
+    def reset(self) -> None:
+        """Zero reference: the arm holds still (gravity compensated)."""
+        self.ref_prev[:] = 0.0
+        self.ref_goal[:] = 0.0
+        self.reference[:] = 0.0
+        self.substep = self.n_substeps
+
+    def set_goal(self, arm_action: np.ndarray) -> None:
+        """Start a new policy interval towards ``clip(arm_action, -1, 1) * max_joint_velocity``."""
+        self.ref_prev[:] = self.reference
+        np.clip(arm_action, -1.0, 1.0, out=self.ref_goal)
+        self.ref_goal *= self.max_joint_velocity
+        self.substep = 0
+
+    def next_reference(self) -> np.ndarray:
+        """Advance one physics substep along the linear interpolation and return the reference."""
+        if self.substep < self.n_substeps:
+            self.substep += 1
+        frac = self.substep / self.n_substeps
+        self.reference[:] = self.ref_prev + frac * (self.ref_goal - self.ref_prev)
+        return self.reference
+
+    def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
+        """Torques for the current state; needs ``qM`` and ``qfrc_bias`` up to date (mj_step1/mj_forward)."""
+        qdot = data.qvel[self.dof]
+        self._vec[self.dof] = self.kv * (qdot_ref - qdot)
+        mujoco.mj_mulM(self.model, data, self._mv, self._vec)
+        tau = self._mv[self.dof]
+        tau += data.qfrc_bias[self.dof]
+        tau += self.damping * qdot
+        tau += self.frictionloss * np.tanh(qdot_ref / self.friction_smoothing)
+        np.clip(tau, self.torque_low, self.torque_high, out=self.torques)
+        return self.torques
+
+
+class PaperJointVelocityController(Controller):
+    """robosuite part controller for the arm: the same law, reached through ``Robot.control``."""
+
+    def __init__(
+        self,
+        sim,
+        joint_indexes,
+        actuator_range,
+        kv: Sequence[float] = PAPER_KV,
+        max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
+        friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
+        policy_freq: float = 250,
+        ref_name=None,
+        part_name=None,
+        naming_prefix=None,
+        lite_physics: bool = True,
+        actuator_indices: Sequence[int] | None = None,
+        **_unused,
+    ) -> None:
+        super().__init__(
+            sim,
+            joint_indexes,
+            actuator_range,
+            ref_name=ref_name,
+            part_name=part_name,
+            naming_prefix=naming_prefix,
+            lite_physics=lite_physics,
+        )
+        self.control_dim = len(self.qvel_index)
+        self.input_min = -np.ones(self.control_dim)
+        self.input_max = np.ones(self.control_dim)
+        n_substeps = max(1, int(round((1.0 / policy_freq) / self.model_timestep)))
+        model = self.sim.model._model
+        if actuator_indices is None:
+            actuator_indices = [int(np.flatnonzero(model.actuator_trnid[:, 0] == j)[0]) for j in self.joint_index]
+        self.law = JointVelocityLaw(
+            model, self.qvel_index, actuator_indices, n_substeps, kv, max_joint_velocity, friction_smoothing
+        )
+
+    def set_goal(self, action) -> None:
+        self.update()
+        self.law.set_goal(np.asarray(action, dtype=np.float64))
+
+    def run_controller(self) -> np.ndarray:
+        self.update()
+        self.torques = self.law.compute(self.sim.data._data, self.law.next_reference()).copy()
+        super().run_controller()
+        return self.torques
+
+    def reset_goal(self) -> None:
+        self.law.reset()
+
+    @property
+    def name(self) -> str:
+        return "PAPER_JOINT_VELOCITY"
+
+
+class FingerPositionController(Controller):
+    """Gripper part controller: an absolute finger position command in [-1, 1] (negative opens)."""
+
+    def __init__(self, sim, joint_indexes, actuator_range, part_name=None, naming_prefix=None, **_unused) -> None:
+        super().__init__(
+            sim, joint_indexes, actuator_range, ref_name=None, part_name=part_name, naming_prefix=naming_prefix
+        )
+        self.control_dim = 1
+        self.input_min = -np.ones(1)
+        self.input_max = np.ones(1)
+        self.goal = finger_targets(-1.0, np.asarray(self.actuator_min), np.asarray(self.actuator_max))
+
+    def set_goal(self, action) -> None:
+        self.goal = finger_targets(float(np.asarray(action).reshape(-1)[0]), self.actuator_min, self.actuator_max)
+
+    def run_controller(self) -> np.ndarray:
+        super().run_controller()
+        return self.goal
+
+    def reset_goal(self) -> None:
+        self.goal = finger_targets(-1.0, np.asarray(self.actuator_min), np.asarray(self.actuator_max))
+
+    @property
+    def name(self) -> str:
+        return "PAPER_FINGER_POSITION"
+
+
+_PART_CONTROLLERS = {"PAPER_JOINT_VELOCITY": PaperJointVelocityController, "PAPER_FINGER_POSITION": FingerPositionController}
+
+
+@register_composite_controller
+class PaperJointVelocityComposite(CompositeController):
+    """Composite controller registered as ``PAPER_JOINT_VELOCITY``: our arm and finger parts."""
+
+    name = "PAPER_JOINT_VELOCITY"
+
+    def _init_controllers(self) -> None:
+        for part_name, params in self.part_controller_config.items():
+            cls = _PART_CONTROLLERS.get(params["type"])
+            if cls is None:
+                self.part_controllers[part_name] = controller_factory(
+                    part_name=part_name, controller_type=params["type"], controller_params=params
+                )
+            else:
+                self.part_controllers[part_name] = cls(**params)
+
+    def set_goal(self, all_action) -> None:
+        # Unlike the BASIC composite, the gripper command is not passed through
+        # PandaGripper.format_action (an incremental open/close): ours is absolute.
+        for part_name, controller in self.part_controllers.items():
+            start, end = self._action_split_indexes[part_name]
+            controller.set_goal(all_action[start:end])
+
+
+def paper_controller_config(
+    kv: Sequence[float] = PAPER_KV,
+    max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
+    friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
+) -> dict:
+    """The composite config, loaded through robosuite's own loader, with our gains filled in."""
+    from robosuite.controllers import load_composite_controller_config
+
+    config = copy.deepcopy(load_composite_controller_config(controller=str(CONFIG_PATH)))
+    arm = config["body_parts"]["right"]
+    arm["kv"] = [float(k) for k in _as_vector(kv, 7, "kv")]
+    arm["max_joint_velocity"] = [float(v) for v in _as_vector(max_joint_velocity, 7, "max_joint_velocity")]
+    arm["friction_smoothing"] = float(friction_smoothing)
+    return config
+
+
+def load_config_file() -> dict:
+    """The shipped JSON, as data."""
+    return json.loads(CONFIG_PATH.read_text())

@@ -1,0 +1,134 @@
+"""Reward terms of the paper (Eq. 1-7) as small pure functions, combined by named weights.
+
+Every term is a plain function of quantities measured in the simulation. The task
+computes each of them every step, gates the phase-specific ones by the current phase
+(``reach_*`` terms count only in the reach phase, ``lift_*`` terms only in the lift
+phase) and sums ``weight * term`` over the ``reward`` mapping given at construction,
+the way MuJoCo Playground combines ``reward_config.scales``. ``info`` carries each
+(gated, unweighted) term so that every one can be logged.
+
+Scales are chosen so that the weight *is* the paper's coefficient: the contact term is
+1 when both fingers touch and its default weight is the paper's 0.5; the collision term
+is -1 on contact and its weight is the paper's 5.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+REACH, LIFT = "reach", "lift"
+
+
+def distance_reward(distance: float, scale: float) -> float:
+    """r_d = 1 - tanh(scale * |p_grip - p_obj|): the paper writes scale 1, the authors' code 10."""
+    return 1.0 - math.tanh(scale * distance)
+
+
+def velocity_reward(ee_velocity: np.ndarray, distance: float, radius: float) -> float:
+    """r_v = 1 - tanh(mean |v_ee|) over the 6 Cartesian components, only within ``radius`` of the object."""
+    if distance >= radius:
+        return 0.0
+    return 1.0 - math.tanh(float(np.mean(np.abs(ee_velocity))))
+
+
+def gripper_open_reward(grip_action: float) -> float:
+    """r_g of the reach phase: |a_grip| when the command opens (a_grip < 0)."""
+    return -grip_action if grip_action < 0.0 else 0.0
+
+
+def gripper_close_reward(grip_action: float) -> float:
+    """r_g of the lift phase: a_grip when the command closes (a_grip > 0)."""
+    return grip_action if grip_action > 0.0 else 0.0
+
+
+def contact_reward(left_finger_contact: bool, right_finger_contact: bool) -> float:
+    """r_c: 1 when both fingers touch the object (MuJoCo contacts); the paper's 0.5 is the weight."""
+    return 1.0 if (left_finger_contact and right_finger_contact) else 0.0
+
+
+def success_reward(success: bool) -> float:
+    """r_s: 1 while the object is grasped and lifted; the paper's 2 is the weight."""
+    return 1.0 if success else 0.0
+
+
+def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tolerance: float) -> np.ndarray:
+    """Per-joint flag: True where the joint is within ``tolerance`` * (its range) of either limit (Eq. 5)."""
+    band = tolerance * (high - low)
+    return ((q - low) < band) | ((high - q) < band)
+
+
+def joint_limit_penalty(near_limit: np.ndarray) -> float:
+    """p_red = -1 per joint inside the limit band."""
+    return -float(np.count_nonzero(near_limit))
+
+
+def smoothness_penalty(qacc: np.ndarray) -> float:
+    """p_sm = -tanh(mean |qddot|) over the arm joints (Eq. 6), qddot from MuJoCo's ``qacc``."""
+    return -math.tanh(float(np.mean(np.abs(qacc))))
+
+
+def collision_penalty(collided: bool) -> float:
+    """p_oa: -1 on a collision with an obstacle; the paper's 5 is the weight (Eq. 7)."""
+    return -1.0 if collided else 0.0
+
+
+#: Phase in which each term counts (None: every step).
+TERM_PHASE: dict[str, str | None] = {
+    "reach_distance": REACH,
+    "reach_velocity": REACH,
+    "reach_gripper_open": REACH,
+    "lift_distance": LIFT,
+    "lift_velocity": LIFT,
+    "lift_gripper_close": LIFT,
+    "lift_contact": LIFT,
+    "lift_success": LIFT,
+    "joint_limits": None,
+    "smoothness": None,
+    "collision": None,
+}
+
+#: The paper's baseline reward (Eq. 1-4): penalties off.
+BASELINE_WEIGHTS: dict[str, float] = {
+    "reach_distance": 0.6,
+    "reach_velocity": 0.3,
+    "reach_gripper_open": 0.1,
+    "lift_distance": 1.0,
+    "lift_velocity": 1.0,
+    "lift_gripper_close": 0.1,
+    "lift_contact": 0.5,
+    "lift_success": 2.0,
+}
+
+#: The paper's weights of the performance penalties (Eq. 5-7), for curriculum stages.
+PENALTY_WEIGHTS: dict[str, float] = {"joint_limits": 1.0, "smoothness": 1.0, "collision": 5.0}
+
+TERM_NAMES: tuple[str, ...] = tuple(TERM_PHASE)
+
+
+def validate_weights(weights: Mapping[str, float]) -> dict[str, float]:
+    """Check a ``reward`` mapping: known term names and finite numeric weights."""
+    if not isinstance(weights, Mapping):
+        raise TypeError(f"reward must be a mapping of term name to weight, got {type(weights).__name__}")
+    out: dict[str, float] = {}
+    for name, weight in weights.items():
+        if name not in TERM_PHASE:
+            raise ValueError(f"unknown reward term {name!r}; valid terms: {', '.join(TERM_NAMES)}")
+        if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight):
+            raise ValueError(f"reward weight for {name!r} must be a finite number, got {weight!r}")
+        out[name] = float(weight)
+    return out
+
+
+def combine(terms: Mapping[str, float], weights: Mapping[str, float], phase: str) -> tuple[float, dict[str, float]]:
+    """Gate terms by phase and return (sum of weight * term, the gated terms)."""
+    gated: dict[str, float] = {}
+    total = 0.0
+    for name, value in terms.items():
+        term_phase = TERM_PHASE[name]
+        value = value if (term_phase is None or term_phase == phase) else 0.0
+        gated[name] = value
+        total += weights.get(name, 0.0) * value
+    return total, gated

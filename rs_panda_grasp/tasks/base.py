@@ -1,0 +1,524 @@
+"""The grasp-and-lift task shared by every object and scene: a robosuite ``ManipulationEnv``.
+
+Subclasses only say what to grasp (``_make_object``) and, for scenes, what else is on the
+table (``_make_scene_objects``). Everything else follows robosuite's hooks:
+``_load_model`` builds the arena, robot and objects; ``_setup_references`` caches MuJoCo
+ids; ``_setup_observables`` exposes the paper's 46-dim state as robosuite observables;
+``_reset_internal`` places robot and object; ``reward`` and ``_check_success`` score a step.
+
+The lean step path
+------------------
+robosuite's generic ``Robot.control`` machinery costs most of an env step (FACTS.md), so by
+default (``lean_step=True``) ``step`` drives the same controller law directly on MuJoCo's
+buffers: per physics substep ``ctrl <- law(state)``, ``mj_step2``, ``mj_step1``. Keeping
+``mj_step1`` *after* the integration means positions, velocities, contacts, ``qM`` and
+``qfrc_bias`` always describe the current state, so observations and rewards are never a
+substep stale and the next controller call needs no extra ``mj_forward``. With
+``lean_step=False`` the very same law runs through robosuite's registered composite
+controller (``PAPER_JOINT_VELOCITY``), which tests use to check the two paths agree.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import mujoco
+import numpy as np
+from robosuite.environments.base import REGISTERED_ENVS
+from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
+from robosuite.models.arenas import TableArena
+from robosuite.models.objects import MujocoObject
+from robosuite.models.tasks import ManipulationTask
+from robosuite.utils.observables import Observable, sensor
+
+from rs_panda_grasp import rewards as R
+from rs_panda_grasp.controllers.joint_velocity import (
+    DEFAULT_FRICTION_SMOOTHING,
+    DEFAULT_MAX_JOINT_VELOCITY,
+    PAPER_KV,
+    JointVelocityLaw,
+    finger_targets,
+    paper_controller_config,
+)
+
+#: The authors' initial joint configuration (also robosuite's Panda default).
+PAPER_Q0: tuple[float, ...] = (0.0, math.pi / 16, 0.0, -math.pi / 2 - math.pi / 3, 0.0, math.pi - 0.2, math.pi / 4)
+
+#: Layout of the 46-dim state (paper Eq. 8, in the order of the authors' code).
+#: Quaternions are robosuite's (x, y, z, w); velocities are world-frame, at the grip site.
+STATE_LAYOUT: "OrderedDict[str, slice]" = OrderedDict(
+    [
+        ("joint_pos_sin", slice(0, 7)),
+        ("joint_pos_cos", slice(7, 14)),
+        ("joint_vel", slice(14, 21)),
+        ("gripper_qpos", slice(21, 23)),
+        ("eef_pos", slice(23, 26)),
+        ("eef_quat", slice(26, 30)),
+        ("eef_linvel", slice(30, 33)),
+        ("eef_angvel", slice(33, 36)),
+        ("object_pos", slice(36, 39)),
+        ("object_quat", slice(39, 43)),
+        ("gripper_to_object_pos", slice(43, 46)),
+    ]
+)
+STATE_DIM = 46
+PROPRIO_KEYS = tuple(list(STATE_LAYOUT)[:8])
+OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
+
+_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
+
+# Options of ManipulationEnv that users may still pass through (rendering, cameras, seed...).
+_PASSTHROUGH = {
+    name
+    for name in inspect.signature(ManipulationEnv.__init__).parameters
+    if name not in {"self", "robots", "controller_configs", "gripper_types", "base_types", "env_configuration"}
+}
+
+
+class PandaGraspEnv(ManipulationEnv):
+    """A Panda grasps an object on a table and lifts it, driven by the paper's joint-velocity controller.
+
+    Args (all keyword):
+        robots: must be ``"Panda"`` (the gains and state are the Panda's).
+        object_xy: nominal (x, y) of the object on the table, metres, world frame.
+        reward: term name -> weight (see :mod:`rs_panda_grasp.rewards`); default the paper's baseline.
+        distance_scale: s in r_d = 1 - tanh(s d). Default 10 (the authors' code): with the paper's
+            s = 1, r_d changes by only 0.025 between 2.5 cm and contact, so the last few centimetres
+            of the approach (the part that decides a grasp) are barely rewarded; s = 10 gives 0.25.
+        velocity_radius: r_v counts only within this distance of the object (paper: 8 cm).
+        lift_switch_distance: grip-site distance that switches to the lift phase (paper: 2.5 cm).
+        lift_height: success needs the object this far above its rest height (paper: 0.1 m).
+        joint_limit_tolerance: fraction of each joint's range that counts as "near a limit" (15%).
+        terminate_on_success: end the episode at the first successful step. Default False: the
+            paper runs fixed 600-step episodes and reports the number of steps with success.
+        kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
+        lean_step: use the lean step path (default) or robosuite's ``Robot.control`` path.
+        initial_qpos: the robot's initial joints (default: the authors' q0).
+        control_freq, horizon, hard_reset, seed, has_offscreen_renderer, ...: as in robosuite,
+            with the paper's defaults (250 Hz policy, 600 steps) and ``hard_reset=False``.
+    """
+
+    #: Subclasses set a short description (README table) and may override the object position.
+    description = ""
+    default_object_xy: tuple[float, float] = (0.0, -0.1)
+    robot_base_x: float = -0.5  # the authors' layout: robot base 0.5 m behind the table centre
+    table_full_size = (0.8, 0.8, 0.05)
+    table_offset = (0.0, 0.0, 0.8)
+
+    def __init__(
+        self,
+        robots: str | Sequence[str] = "Panda",
+        *,
+        object_xy: Sequence[float] | None = None,
+        reward: Mapping[str, float] | None = None,
+        distance_scale: float = 10.0,
+        velocity_radius: float = 0.08,
+        lift_switch_distance: float = 0.025,
+        lift_height: float = 0.1,
+        joint_limit_tolerance: float = 0.15,
+        terminate_on_success: bool = False,
+        kv: Sequence[float] = PAPER_KV,
+        max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
+        friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
+        lean_step: bool = True,
+        initial_qpos: Sequence[float] = PAPER_Q0,
+        control_freq: float = 250,
+        horizon: int = 600,
+        hard_reset: bool = False,
+        has_renderer: bool = False,
+        has_offscreen_renderer: bool = False,
+        use_camera_obs: bool = False,
+        **robosuite_kwargs: Any,
+    ) -> None:
+        unknown = sorted(set(robosuite_kwargs) - _PASSTHROUGH - set(self._extra_option_names()))
+        if unknown:
+            valid = sorted(set(inspect.signature(PandaGraspEnv.__init__).parameters) - {"self", "robosuite_kwargs"})
+            valid += sorted(_PASSTHROUGH - set(valid)) + sorted(self._extra_option_names())
+            raise TypeError(
+                f"{type(self).__name__}: unknown option(s) {', '.join(map(repr, unknown))}; valid options: {', '.join(valid)}"
+            )
+        extra = {k: robosuite_kwargs.pop(k) for k in list(robosuite_kwargs) if k in self._extra_option_names()}
+        robot_list = [robots] if isinstance(robots, str) else list(robots)
+        if robot_list != ["Panda"]:
+            raise ValueError(f"{type(self).__name__} supports robots='Panda' only, got {robots!r}")
+        self.object_xy = np.array(self.default_object_xy if object_xy is None else object_xy, dtype=np.float64)
+        if self.object_xy.shape != (2,):
+            raise ValueError(f"object_xy must be (x, y), got {object_xy!r}")
+        self.reward_weights = R.validate_weights(R.BASELINE_WEIGHTS if reward is None else reward)
+        for name, value in (
+            ("distance_scale", distance_scale),
+            ("velocity_radius", velocity_radius),
+            ("lift_switch_distance", lift_switch_distance),
+            ("lift_height", lift_height),
+        ):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive number, got {value!r}")
+        if not 0.0 <= joint_limit_tolerance < 0.5:
+            raise ValueError(f"joint_limit_tolerance must be in [0, 0.5), got {joint_limit_tolerance!r}")
+        self.distance_scale = float(distance_scale)
+        self.velocity_radius = float(velocity_radius)
+        self.lift_switch_distance = float(lift_switch_distance)
+        self.lift_height = float(lift_height)
+        self.joint_limit_tolerance = float(joint_limit_tolerance)
+        self.terminate_on_success = bool(terminate_on_success)
+        self.lean_step = bool(lean_step)
+        self.initial_qpos = np.array(initial_qpos, dtype=np.float64)
+        if self.initial_qpos.shape != (7,):
+            raise ValueError(f"initial_qpos must have 7 entries, got {len(self.initial_qpos)}")
+        self._controller_params = dict(kv=kv, max_joint_velocity=max_joint_velocity, friction_smoothing=friction_smoothing)
+        self._configure_extra(**extra)
+        controller_config = paper_controller_config(**self._controller_params)
+        self._law: JointVelocityLaw | None = None
+        self._last_info: dict[str, Any] = {}
+        super().__init__(
+            robots=robot_list,
+            controller_configs=controller_config,
+            gripper_types="default",
+            initialization_noise={"magnitude": 0.0, "type": "uniform"},
+            control_freq=control_freq,
+            horizon=horizon,
+            hard_reset=hard_reset,
+            has_renderer=has_renderer,
+            has_offscreen_renderer=has_offscreen_renderer,
+            use_camera_obs=use_camera_obs,
+            **robosuite_kwargs,
+        )
+
+    # ----------------------------------------------------------------- subclass hooks
+    @classmethod
+    def _extra_option_names(cls) -> tuple[str, ...]:
+        """Constructor options that a subclass adds (handled by ``_configure_extra``)."""
+        return ()
+
+    def _configure_extra(self, **options: Any) -> None:
+        """Store subclass options before the model is built."""
+
+    def _make_object(self) -> MujocoObject:
+        """The object to grasp (its name must be ``"object"``)."""
+        raise NotImplementedError
+
+    def _make_scene_objects(self) -> list[MujocoObject]:
+        """Further fixed objects on the table (obstacles, conveyor...)."""
+        return []
+
+    def _object_reset_xy(self) -> np.ndarray:
+        """Where the object starts this episode; subclasses add offsets and randomisation."""
+        return self.object_xy.copy()
+
+    def _object_reset_quat(self) -> np.ndarray:
+        """Initial orientation (w, x, y, z) of the object."""
+        return np.array([1.0, 0.0, 0.0, 0.0])
+
+    def _obstacle_geom_names(self) -> list[str]:
+        """Geoms whose contact with the robot (or the lifted object) is a collision."""
+        return []
+
+    # ----------------------------------------------------------------- robosuite hooks
+    def _load_model(self) -> None:
+        super()._load_model()
+        robot = self.robots[0]
+        robot.robot_model.set_base_xpos([self.robot_base_x, 0.0, 0.0])
+        robot.init_qpos = self.initial_qpos.copy()
+        arena = TableArena(table_full_size=self.table_full_size, table_offset=self.table_offset)
+        arena.set_origin([0, 0, 0])
+        self.object = self._make_object()
+        self.scene_objects = self._make_scene_objects()
+        self.model = ManipulationTask(
+            mujoco_arena=arena,
+            mujoco_robots=[robot.robot_model],
+            mujoco_objects=[self.object, *self.scene_objects],
+        )
+        self.table_top_z = float(arena.table_top_abs[2])
+
+    def _setup_references(self) -> None:
+        super()._setup_references()
+        m = self.sim.model._model
+        robot = self.robots[0]
+        self._mj_model = m
+        self._mj_data = self.sim.data._data
+        self._arm_qpos = np.array(robot._ref_joint_pos_indexes, dtype=np.int64)
+        self._arm_dof = np.array(robot._ref_joint_vel_indexes, dtype=np.int64)
+        self._arm_act = np.array(robot._ref_actuators_indexes_dict["right"], dtype=np.int64)
+        self._finger_qpos = np.array(robot._ref_gripper_joint_pos_indexes["right"], dtype=np.int64)
+        self._finger_act = np.array(robot._ref_joint_gripper_actuator_indexes["right"], dtype=np.int64)
+        self._finger_ctrl_low = m.actuator_ctrlrange[self._finger_act, 0].copy()
+        self._finger_ctrl_high = m.actuator_ctrlrange[self._finger_act, 1].copy()
+        self._grip_site = int(robot.eef_site_id["right"])
+        self._object_body = self.sim.model.body_name2id(self.object.root_body)
+        self._object_qpos = self.sim.model.get_joint_qpos_addr(self.object.joints[0])[0]
+        self._object_qvel = self.sim.model.get_joint_qvel_addr(self.object.joints[0])[0]
+        self._joint_low = m.jnt_range[robot._ref_joint_indexes, 0].copy()
+        self._joint_high = m.jnt_range[robot._ref_joint_indexes, 1].copy()
+        geoms = robot.gripper["right"].important_geoms
+        self._is_left = self._geom_mask(geoms["left_finger"])
+        self._is_right = self._geom_mask(geoms["right_finger"])
+        self._is_object = np.zeros(m.ngeom, dtype=bool)
+        self._is_object[m.geom_bodyid == self._object_body] = True
+        robot_root = self.sim.model.body_name2id(robot.robot_model.root_body)
+        self._is_robot = m.body_rootid[m.geom_bodyid] == m.body_rootid[robot_root]
+        self._is_obstacle = self._geom_mask(self._obstacle_geom_names())
+        self._law = JointVelocityLaw(
+            m,
+            self._arm_dof,
+            self._arm_act,
+            n_substeps=self.n_substeps,
+            **self._controller_params,
+        )
+        self._state = np.zeros(STATE_DIM)
+        self._vel6 = np.zeros(6)
+        self._quat_wxyz = np.zeros(4)
+
+    def _geom_mask(self, names: Sequence[str]) -> np.ndarray:
+        mask = np.zeros(self._mj_model.ngeom, dtype=bool)
+        for name in names:
+            mask[self.sim.model.geom_name2id(name)] = True
+        return mask
+
+    def _setup_observables(self) -> "OrderedDict[str, Observable]":
+        """Only our 46-dim state (plus robosuite's camera observables, if enabled).
+
+        Modalities ``robot0_proprio`` (36) and ``object`` (10) make robosuite's GymWrapper
+        concatenate exactly the paper's vector.
+        """
+        observables: OrderedDict[str, Observable] = OrderedDict()
+        for key in STATE_LAYOUT:
+            modality = "robot0_proprio" if key in PROPRIO_KEYS else "object"
+            name = f"robot0_{key}" if key in PROPRIO_KEYS else key
+            observables[name] = Observable(
+                name=name, sensor=self._state_sensor(key, modality), sampling_rate=self.control_freq
+            )
+        if self.use_camera_obs:
+            for name, obs in super()._setup_observables().items():
+                if obs.modality == "image":
+                    observables[name] = obs
+        return observables
+
+    def _state_sensor(self, key: str, modality: str):
+        part = STATE_LAYOUT[key]
+
+        @sensor(modality=modality)
+        def state_part(obs_cache):
+            return self.state_vector()[part].copy()
+
+        state_part.__name__ = key
+        return state_part
+
+    def _reset_internal(self) -> None:
+        super()._reset_internal()
+        d = self.sim.data
+        xy = self._object_reset_xy()
+        z = self.table_top_z - float(self.object.bottom_offset[2])
+        d.qpos[self._object_qpos : self._object_qpos + 3] = [xy[0], xy[1], z]
+        d.qpos[self._object_qpos + 3 : self._object_qpos + 7] = self._object_reset_quat()
+        d.qvel[self._object_qvel : self._object_qvel + 6] = 0.0
+        d.qpos[self._finger_qpos] = [0.04, -0.04]  # fingers open, matching the open command at rest
+        self._reset_scene()
+        self.object_rest_z = z
+        self._law.reset()
+        d.ctrl[self._finger_act] = finger_targets(-1.0, self._finger_ctrl_low, self._finger_ctrl_high)
+        self._warning_count = self._count_warnings()
+        self._last_info = {}
+
+    def _reset_scene(self) -> None:
+        """Place scene objects at reset (subclasses)."""
+
+    # ----------------------------------------------------------------- state
+    @property
+    def n_substeps(self) -> int:
+        return int(round(self.control_timestep / self.model_timestep))
+
+    def state_vector(self) -> np.ndarray:
+        """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
+        m, d, s = self._mj_model, self._mj_data, self._state
+        q = d.qpos[self._arm_qpos]
+        np.sin(q, out=s[0:7])
+        np.cos(q, out=s[7:14])
+        s[14:21] = d.qvel[self._arm_dof]
+        s[21:23] = d.qpos[self._finger_qpos]
+        s[23:26] = d.site_xpos[self._grip_site]
+        mujoco.mju_mat2Quat(self._quat_wxyz, d.site_xmat[self._grip_site])
+        s[26:29] = self._quat_wxyz[1:]
+        s[29] = self._quat_wxyz[0]
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._grip_site, self._vel6, 0)
+        s[30:33] = self._vel6[3:]
+        s[33:36] = self._vel6[:3]
+        s[36:39] = d.xpos[self._object_body]
+        xq = d.xquat[self._object_body]
+        s[39:42] = xq[1:]
+        s[42] = xq[0]
+        s[43:46] = s[23:26] - s[36:39]
+        return s
+
+    def finger_contacts(self) -> tuple[bool, bool]:
+        """(left, right): whether each finger touches the object, from MuJoCo's contact list."""
+        d = self._mj_data
+        if d.ncon == 0:
+            return False, False
+        g1 = d.contact.geom1
+        g2 = d.contact.geom2
+        obj1, obj2 = self._is_object[g1], self._is_object[g2]
+        left = bool(np.any((self._is_left[g1] & obj2) | (self._is_left[g2] & obj1)))
+        right = bool(np.any((self._is_right[g1] & obj2) | (self._is_right[g2] & obj1)))
+        return left, right
+
+    def obstacle_collision(self, object_lifted: bool) -> tuple[str, str] | None:
+        """The first (geom, geom) pair where the robot, or the lifted object, touches an obstacle."""
+        d = self._mj_data
+        if d.ncon == 0 or not self._is_obstacle.any():
+            return None
+        g1 = d.contact.geom1
+        g2 = d.contact.geom2
+        hitter = self._is_robot | (self._is_object if object_lifted else False)
+        hits = (self._is_obstacle[g1] & hitter[g2]) | (self._is_obstacle[g2] & hitter[g1])
+        if not hits.any():
+            return None
+        i = int(np.flatnonzero(hits)[0])
+        return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
+
+    def _count_warnings(self) -> int:
+        return sum(int(self._mj_data.warning[w].number) for w in _WARNINGS)
+
+    # ----------------------------------------------------------------- stepping
+    def _validate_action(self, action: Any) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (8,):
+            raise ValueError(
+                f"{type(self).__name__}: action must have shape (8,) (7 joint velocities + 1 gripper), got shape {a.shape}"
+            )
+        if not np.all(np.isfinite(a)):
+            bad = np.flatnonzero(~np.isfinite(a)).tolist()
+            raise ValueError(f"{type(self).__name__}: action has non-finite entries at indices {bad}: {a.tolist()}")
+        return a
+
+    def _advance(self, action: np.ndarray) -> None:
+        """One policy step of control and physics on the lean path."""
+        m, d, law = self._mj_model, self._mj_data, self._law
+        law.set_goal(action[:7])
+        d.ctrl[self._finger_act] = finger_targets(action[7], self._finger_ctrl_low, self._finger_ctrl_high)
+        for _ in range(law.n_substeps):
+            d.ctrl[self._arm_act] = law.compute(d, law.next_reference())
+            mujoco.mj_step2(m, d)
+            mujoco.mj_step1(m, d)
+        self._advance_scene()
+
+    def _advance_scene(self) -> None:
+        """Per-step scene bookkeeping (subclasses)."""
+
+    def step(self, action):
+        """robosuite's step: (observation dict, reward, done, info)."""
+        a = self._validate_action(action)
+        if not self.lean_step:
+            return super().step(a)
+        if self.done:
+            raise ValueError("executing action in terminated episode")
+        self.timestep += 1
+        self._advance(a)
+        self.cur_time += self.control_timestep
+        reward, done, info = self._post_action(a)
+        if self.viewer is not None and self.renderer != "mujoco":
+            self.viewer.update()
+        return self._get_observations(force_update=True), reward, done, info
+
+    def step_vector(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
+        """Lean step for learning: (46-dim state, reward, terminated, truncated, info), no observables."""
+        a = self._validate_action(action)
+        if self.done:
+            raise ValueError("executing action in terminated episode")
+        self.timestep += 1
+        if self.lean_step:
+            self._advance(a)
+        else:
+            for i in range(self.n_substeps):
+                self.sim.step1()
+                self._pre_action(a, policy_step=(i == 0))
+                self.sim.step2()
+        self.cur_time += self.control_timestep
+        reward, _, info = self._post_action(a)
+        terminated = bool(info["success"] and self.terminate_on_success)
+        truncated = bool(not terminated and self.done)
+        obs = self.state_vector().copy()
+        if info["sim_unstable"]:
+            np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+        return obs, reward, terminated, truncated, info
+
+    def _post_action(self, action):
+        if not self.lean_step:
+            self.sim.step1()  # robosuite's lite path leaves kinematics one substep stale
+        reward, info = self._evaluate(action)
+        self.done = bool(
+            (self.timestep >= self.horizon and not self.ignore_done)
+            or (self.terminate_on_success and info["success"])
+            or info["sim_unstable"]
+        )
+        return reward, self.done, info
+
+    def reward(self, action=None) -> float:
+        """Weighted reward of the current state (robosuite hook)."""
+        return self._evaluate(np.zeros(8) if action is None else np.asarray(action, dtype=np.float64))[0]
+
+    def _check_success(self) -> bool:
+        """Both fingers touch the object and it is ``lift_height`` above its rest height."""
+        left, right = self.finger_contacts()
+        return bool(left and right and self.object_height() > self.lift_height)
+
+    def object_height(self) -> float:
+        """Object height above its rest height, metres."""
+        return float(self._mj_data.xpos[self._object_body][2] - self.object_rest_z)
+
+    def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
+        d = self._mj_data
+        unstable = self._count_warnings() > self._warning_count or not bool(np.isfinite(d.qacc).all())
+        s = self.state_vector()
+        distance = float(np.linalg.norm(s[43:46]))
+        left, right = self.finger_contacts()
+        height = self.object_height()
+        success = bool(left and right and height > self.lift_height)
+        phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
+        grip = float(action[7])
+        q = d.qpos[self._arm_qpos]
+        near_limit = R.joint_limit_proximity(q, self._joint_low, self._joint_high, self.joint_limit_tolerance)
+        qacc = d.qacc[self._arm_dof]
+        collision = self.obstacle_collision(object_lifted=height > 0.01)
+        r_d = R.distance_reward(distance, self.distance_scale)
+        r_v = R.velocity_reward(s[30:36], distance, self.velocity_radius)
+        terms = {
+            "reach_distance": r_d,
+            "reach_velocity": r_v,
+            "reach_gripper_open": R.gripper_open_reward(grip),
+            "lift_distance": r_d,
+            "lift_velocity": r_v,
+            "lift_gripper_close": R.gripper_close_reward(grip),
+            "lift_contact": R.contact_reward(left, right),
+            "lift_success": R.success_reward(success),
+            "joint_limits": R.joint_limit_penalty(near_limit),
+            "smoothness": R.smoothness_penalty(qacc),
+            "collision": R.collision_penalty(collision is not None),
+        }
+        total, gated = R.combine(terms, self.reward_weights, phase)
+        if unstable or not math.isfinite(total):
+            total = 0.0
+        info = {
+            "terms": gated,
+            "phase": phase,
+            "success": success,
+            "left_finger_contact": left,
+            "right_finger_contact": right,
+            "grasped": bool(left and right),
+            "distance": distance,
+            "object_height": height,
+            "joints_near_limit": near_limit.copy(),
+            "mean_abs_qacc": float(np.mean(np.abs(qacc))),
+            "collision": collision is not None,
+            "collision_pair": collision,
+            "sim_unstable": bool(unstable),
+        }
+        self._last_info = info
+        return float(total), info
+
+
+# The base is abstract: keep it out of robosuite's registry (its metaclass registers every subclass).
+REGISTERED_ENVS.pop("PandaGraspEnv", None)
