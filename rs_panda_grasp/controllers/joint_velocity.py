@@ -3,9 +3,11 @@
     tau = M(q) k_v (qdot_ref - qdot) + C(q, qdot) + g(q) + tau_f
 
 ``C + g`` is MuJoCo's ``qfrc_bias``; ``M(q) v`` comes from ``mj_mulM`` (the joint
-armature included); ``tau_f`` compensates the model's viscous joint damping
-(``dof_damping * qdot``) and, as a feed-forward on the commanded direction, its dry
-friction (``dof_frictionloss * tanh(qdot_ref / friction_smoothing)``). Feeding dry
+armature included); ``tau_f`` compensates the model's passive joint forces
+(``-qfrc_passive``: viscous joint damping and robosuite's air drag, density 1.2, which on
+the gripper's oversized inertia box reaches 0.2 N m at joint 7, more than joint 7's whole
+``M k_v`` authority) and, as a feed-forward on the commanded direction, its dry friction
+(``dof_frictionloss * tanh(qdot_ref / friction_smoothing)``). Feeding dry
 friction forward on the *reference* rather than the measured velocity keeps the loop
 stable: a term in ``tanh(qdot / eps)`` would act as a large negative damping around
 zero velocity, far larger than joint 7's ``M k_v`` of about 0.07 N m s/rad.
@@ -136,13 +138,13 @@ class JointVelocityLaw:
         return self.reference
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
-        """Torques for the current state; needs ``qM`` and ``qfrc_bias`` up to date (mj_step1/mj_forward)."""
+        """Torques for the current state; needs ``qM``, ``qfrc_bias`` and ``qfrc_passive`` current (mj_step1)."""
         qdot = data.qvel[self.dof]
         self._vec[self.dof] = self.kv * (qdot_ref - qdot)
         mujoco.mj_mulM(self.model, data, self._mv, self._vec)
         tau = self._mv[self.dof]
         tau += data.qfrc_bias[self.dof]
-        tau += self.damping * qdot
+        tau -= data.qfrc_passive[self.dof]
         tau += self.frictionloss * np.tanh(qdot_ref / self.friction_smoothing)
         np.clip(tau, self.torque_low, self.torque_high, out=self.torques)
         return self.torques

@@ -66,6 +66,9 @@ STATE_LAYOUT: "OrderedDict[str, slice]" = OrderedDict(
     ]
 )
 STATE_DIM = 46
+#: Keys that make robosuite's GymWrapper produce exactly our vector. (Its default key order puts
+#: ``object-state`` first: the same 46 numbers with the object block leading.)
+GYM_WRAPPER_KEYS = ["robot0_proprio-state", "object-state"]
 PROPRIO_KEYS = tuple(list(STATE_LAYOUT)[:8])
 OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
 
@@ -108,6 +111,7 @@ class PandaGraspEnv(ManipulationEnv):
     robot_base_x: float = -0.5  # the authors' layout: robot base 0.5 m behind the table centre
     table_full_size = (0.8, 0.8, 0.05)
     table_offset = (0.0, 0.0, 0.8)
+    use_object_obs = True  # robosuite's GymWrapper asks; the object block is always observed
 
     def __init__(
         self,
@@ -464,6 +468,13 @@ class PandaGraspEnv(ManipulationEnv):
         """Both fingers touch the object and it is ``lift_height`` above its rest height."""
         left, right = self.finger_contacts()
         return bool(left and right and self.object_height() > self.lift_height)
+
+    @property
+    def reward_scale(self) -> float:
+        """Largest per-step reward of the current weights (robosuite's GymWrapper reads it)."""
+        lift = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.LIFT and w > 0)
+        reach = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.REACH and w > 0)
+        return float(max(lift, reach))
 
     def object_height(self) -> float:
         """Object height above its rest height, metres."""

@@ -1,0 +1,136 @@
+"""Environment throughput, measured in one run against the physics bound and stock robosuite.
+
+    python -m rs_panda_grasp.bench [--steps 6000] [--tasks PandaGraspCube ...] [--json out.json]
+
+Rows (all one process, random actions in [-1, 1], episodes of 600 steps with resets):
+* each task's lean learning path (``step_vector``, what the gymnasium env and training use);
+* the nominal cube through robosuite's ``env.step`` (observation dicts via observables);
+* the nominal cube through robosuite's generic ``Robot.control`` path (``lean_step=False``);
+* raw ``mujoco.mj_step`` on our compiled model, 2 per env step, no Python work (the bound);
+* robosuite's stock Lift, OSC_POSE, control_freq 250, hard_reset=False.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+
+def _rate(step: Callable[[], None], reset: Callable[[], None], steps: int, horizon: int = 600) -> float:
+    reset()
+    for _ in range(50):  # warm-up
+        step()
+    reset()
+    n_since_reset = 0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        if n_since_reset >= horizon:
+            reset()
+            n_since_reset = 0
+        step()
+        n_since_reset += 1
+    return steps / (time.perf_counter() - t0)
+
+
+def bench_task(name: str, steps: int, mode: str = "vector", seed: int = 0) -> float:
+    import robosuite
+
+    import rs_panda_grasp  # noqa: F401
+
+    env = robosuite.make(name, robots="Panda", lean_step=(mode != "robot_control"), seed=seed)
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1, 1, size=(1024, 8))
+    i = [0]
+
+    def step_vector():
+        env.step_vector(actions[i[0] % 1024])
+        i[0] += 1
+
+    def step_dict():
+        env.step(actions[i[0] % 1024])
+        i[0] += 1
+
+    return _rate(step_vector if mode == "vector" else step_dict, env.reset, steps)
+
+
+def bench_raw_mujoco(steps: int) -> float:
+    import robosuite
+
+    import rs_panda_grasp  # noqa: F401
+
+    env = robosuite.make("PandaGraspCube", robots="Panda")
+    env.reset()
+    m, d = env.sim.model._model, env.sim.data._data
+    substeps = env.n_substeps
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for _ in range(substeps):
+            mujoco.mj_step(m, d)
+    return steps / (time.perf_counter() - t0)
+
+
+def bench_stock_lift(steps: int, seed: int = 0) -> float:
+    import robosuite
+
+    env = robosuite.make(
+        "Lift",
+        robots="Panda",
+        has_renderer=False,
+        has_offscreen_renderer=False,
+        use_camera_obs=False,
+        control_freq=250,
+        hard_reset=False,
+        horizon=10**9,
+    )
+    rng = np.random.default_rng(seed)
+    actions = rng.uniform(-1, 1, size=(1024, env.action_dim))
+    i = [0]
+
+    def step():
+        env.step(actions[i[0] % 1024])
+        i[0] += 1
+
+    return _rate(step, env.reset, steps)
+
+
+def run(steps: int, tasks: list[str]) -> dict:
+    results: dict[str, float] = {}
+    for name in tasks:
+        results[f"{name} (step_vector)"] = bench_task(name, steps, "vector")
+    results["PandaGraspCube (robosuite env.step, obs dict)"] = bench_task("PandaGraspCube", steps, "dict")
+    results["PandaGraspCube (Robot.control path)"] = bench_task("PandaGraspCube", max(steps // 3, 600), "robot_control")
+    results["raw mujoco.mj_step x2"] = bench_raw_mujoco(steps)
+    results["stock Lift OSC_POSE"] = bench_stock_lift(max(steps // 3, 600))
+    return results
+
+
+def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.tasks import TASKS
+
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.bench", description=__doc__.split("\n")[0])
+    parser.add_argument("--steps", type=int, default=6000, help="env steps per measurement")
+    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
+    parser.add_argument("--json", help="also write the results to this JSON file")
+    args = parser.parse_args(argv)
+    results = run(args.steps, args.tasks)
+    nominal = results.get("PandaGraspCube (step_vector)")
+    lift = results["stock Lift OSC_POSE"]
+    raw = results["raw mujoco.mj_step x2"]
+    print(f"{'setup':<52} {'env steps/s':>12} {'x stock Lift':>13} {'% of raw':>9} {'% of cube':>10}")
+    for name, rate in results.items():
+        rel = f"{100 * rate / nominal:9.0f}%" if nominal else ""
+        print(f"{name:<52} {rate:12.0f} {rate / lift:13.2f} {100 * rate / raw:8.1f}% {rel}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

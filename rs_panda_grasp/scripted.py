@@ -1,0 +1,117 @@
+"""A scripted grasp: a Jacobian-based Cartesian controller that sends actions through ``env.step``.
+
+It proves a task solvable with the paper's controller and action space, and gives a
+reference behaviour for tests, videos and the obstacle scene (it comes straight down on
+the object). Waypoints for the grip site: above the object, down to it, close, lift.
+Joint velocities come from damped least squares on the grip-site Jacobian, holding the
+initial hand orientation; they are then scaled into the [-1, 1] action.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from rs_panda_grasp.tasks.base import PandaGraspEnv
+
+
+@dataclass
+class ScriptedGrasp:
+    """Stateful scripted policy; call :meth:`reset` at every episode start."""
+
+    approach_height: float = 0.10
+    grasp_depth: float = 0.0
+    lift_to: float = 0.18
+    close_steps: int = 40
+    gain: float = 10.0
+    max_speed: float = 0.5
+    orientation_gain: float = 2.0
+    damping: float = 1e-3
+    do_lift: bool = True
+    track_object: bool = True
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        self.env = env
+        self.stage = "approach"
+        self.counter = 0
+        d = env._mj_data
+        self.hold_rot = d.site_xmat[env._grip_site].reshape(3, 3).copy()
+        self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
+        self._jacp = np.zeros((3, env._mj_model.nv))
+        self._jacr = np.zeros((3, env._mj_model.nv))
+
+    def _joint_velocity(self, v_lin: np.ndarray) -> np.ndarray:
+        env = self.env
+        m, d = env._mj_model, env._mj_data
+        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, env._grip_site)
+        J = np.vstack([self._jacp[:, env._arm_dof], self._jacr[:, env._arm_dof]])
+        R = d.site_xmat[env._grip_site].reshape(3, 3)
+        err = 0.5 * sum(np.cross(R[:, i], self.hold_rot[:, i]) for i in range(3))
+        w = self.orientation_gain * err
+        twist = np.concatenate([v_lin, w])
+        JJt = J @ J.T + self.damping * np.eye(6)
+        return J.T @ np.linalg.solve(JJt, twist)
+
+    def __call__(self, obs: np.ndarray | None = None) -> np.ndarray:
+        env = self.env
+        d = env._mj_data
+        grip = d.site_xpos[env._grip_site].copy()
+        obj = d.xpos[env._object_body].copy()
+        if self.track_object and self.stage in ("approach", "descend"):
+            self.target_xy = obj[:2].copy()
+        gripper = -1.0
+        if self.stage == "approach":
+            target = np.array([*self.target_xy, obj[2] + self.approach_height])
+            if np.linalg.norm(target - grip) < 0.02:
+                self.stage = "descend"
+        if self.stage == "descend":
+            target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
+            if np.linalg.norm(target - grip) < 0.008:
+                self.stage, self.counter = "close", 0
+        if self.stage == "close":
+            target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
+            gripper = 1.0
+            self.counter += 1
+            if self.counter >= self.close_steps:
+                self.stage = "lift" if self.do_lift else "hold"
+        if self.stage in ("lift", "hold"):
+            gripper = 1.0
+            z = env.object_rest_z + (self.lift_to if self.stage == "lift" else 0.0)
+            target = np.array([grip[0], grip[1], max(z, grip[2]) if self.stage == "lift" else grip[2]])
+        v = self.gain * (target - grip)
+        speed = np.linalg.norm(v)
+        if speed > self.max_speed:
+            v *= self.max_speed / speed
+        qdot = self._joint_velocity(v)
+        arm = np.clip(qdot / env._law.max_joint_velocity, -1.0, 1.0)
+        return np.concatenate([arm, [gripper]])
+
+
+def run_scripted_episode(env: PandaGraspEnv, policy: ScriptedGrasp | None = None, steps: int | None = None) -> dict:
+    """Run one scripted episode through ``env.step``; returns success and contact statistics."""
+    policy = policy or ScriptedGrasp()
+    env.reset()
+    policy.reset(env)
+    steps = steps or env.horizon
+    successes, max_height, collisions, first_success = 0, 0.0, 0, None
+    info: dict = {}
+    for t in range(steps):
+        _, _, done, info = env.step(policy())
+        successes += int(info["success"])
+        collisions += int(info["collision"])
+        max_height = max(max_height, info["object_height"])
+        if info["success"] and first_success is None:
+            first_success = t
+        if done:
+            break
+    return {
+        "success": successes > 0,
+        "success_steps": successes,
+        "first_success_step": first_success,
+        "max_object_height": max_height,
+        "collision_steps": collisions,
+        "final_stage": policy.stage,
+        "final_info": info,
+    }

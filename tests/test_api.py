@@ -1,0 +1,86 @@
+"""Registries, the gymnasium API, determinism, bad input and instability handling."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import robosuite
+from gymnasium.utils.env_checker import check_env
+from robosuite.environments.base import REGISTERED_ENVS
+
+import rs_panda_grasp  # noqa: F401
+
+
+def test_registered_in_robosuite_and_gymnasium():
+    assert "PandaGraspCube" in REGISTERED_ENVS
+    assert "PandaGraspEnv" not in REGISTERED_ENVS  # the abstract base is not a task
+    env = robosuite.make("PandaGraspCube", robots="Panda")
+    assert env.control_freq == 250 and env.horizon == 600 and env.model_timestep == 0.002
+    assert env.hard_reset is False
+    env.close()
+    genv = gym.make("rs_panda_grasp/PandaGraspCube-v0")
+    assert genv.observation_space.shape == (46,)
+    assert genv.action_space.shape == (8,)
+    assert np.all(genv.action_space.low == -1) and np.all(genv.action_space.high == 1)
+    genv.close()
+
+
+def test_gymnasium_env_checker_passes():
+    env = gym.make("rs_panda_grasp/PandaGraspCube-v0").unwrapped
+    check_env(env, skip_render_check=True)
+    env.close()
+
+
+def test_truncated_at_horizon():
+    env = gym.make("rs_panda_grasp/PandaGraspCube-v0", horizon=20)
+    env.reset(seed=0)
+    for t in range(20):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        assert not terminated
+        assert truncated == (t == 19)
+    env.close()
+
+
+def _rollout(seed, steps=100):
+    env = gym.make("rs_panda_grasp/PandaGraspCube-v0")
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    out = [obs]
+    for _ in range(steps):
+        obs, r, term, trunc, _ = env.step(env.action_space.sample())
+        out.append(np.concatenate([obs, [r, term, trunc]]))
+    env.close()
+    return out
+
+
+def test_same_seed_same_transitions():
+    a, b = _rollout(7), _rollout(7)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    c = _rollout(8)
+    assert any(not np.array_equal(x, y) for x, y in zip(a[1:], c[1:]))
+
+
+def test_bad_inputs_raise_clear_errors(cube_env):
+    with pytest.raises(ValueError, match=r"shape \(8,\).*got shape \(7,\)"):
+        cube_env.step(np.zeros(7))
+    with pytest.raises(ValueError, match="non-finite entries at indices \\[2\\]"):
+        cube_env.step_vector(np.array([0, 0, np.nan, 0, 0, 0, 0, 0]))
+    with pytest.raises(TypeError, match="unknown option.*'cube_colour'"):
+        robosuite.make("PandaGraspCube", robots="Panda", cube_colour="red")
+    with pytest.raises(ValueError, match="robots='Panda'"):
+        robosuite.make("PandaGraspCube", robots="Sawyer")
+    with pytest.raises(ValueError, match="unknown reward term 'lift_sucess'"):
+        robosuite.make("PandaGraspCube", robots="Panda", reward={"lift_sucess": 1.0})
+    with pytest.raises(ValueError, match="unknown task 'NoSuchTask'"):
+        rs_panda_grasp.GraspGymEnv("NoSuchTask")
+
+
+def test_unstable_simulation_truncates_with_a_flag(cube_env):
+    env = cube_env
+    env._mj_data.qvel[env._arm_dof] = 1e12  # blow the state up
+    obs, reward, terminated, truncated, info = env.step_vector(np.zeros(8))
+    assert info["sim_unstable"]
+    assert truncated and not terminated
+    assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+    with pytest.raises(ValueError, match="terminated episode"):
+        env.step_vector(np.zeros(8))

@@ -1,0 +1,68 @@
+"""The 46-dim state: each slice equals the MuJoCo quantity it names."""
+
+import mujoco
+import numpy as np
+from robosuite.wrappers import GymWrapper
+
+from rs_panda_grasp.tasks import GYM_WRAPPER_KEYS, STATE_DIM, STATE_LAYOUT
+
+
+def _wxyz_to_xyzw(q):
+    return np.array([q[1], q[2], q[3], q[0]])
+
+
+def test_state_slices_equal_mujoco_quantities(cube_env):
+    env = cube_env
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        obs, *_ = env.step_vector(rng.uniform(-1, 1, 8))
+    m, d = env._mj_model, env._mj_data
+    assert obs.shape == (STATE_DIM,) == (46,)
+    q = d.qpos[env._arm_qpos]
+    part = {k: obs[s] for k, s in STATE_LAYOUT.items()}
+    np.testing.assert_allclose(part["joint_pos_sin"], np.sin(q))
+    np.testing.assert_allclose(part["joint_pos_cos"], np.cos(q))
+    np.testing.assert_allclose(part["joint_vel"], d.qvel[env._arm_dof])
+    finger_id = [m.joint(f"gripper0_right_finger_joint{i}").qposadr[0] for i in (1, 2)]
+    np.testing.assert_allclose(part["gripper_qpos"], d.qpos[finger_id])
+    site = m.site("gripper0_right_grip_site").id
+    np.testing.assert_allclose(part["eef_pos"], d.site_xpos[site])
+    # orientation: the quaternion rotates like the site frame
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, np.array([part["eef_quat"][3], *part["eef_quat"][:3]]))
+    np.testing.assert_allclose(R.reshape(3, 3), d.site_xmat[site].reshape(3, 3), atol=1e-9)
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jacp, jacr, site)
+    np.testing.assert_allclose(part["eef_linvel"], jacp @ d.qvel, atol=1e-9)
+    np.testing.assert_allclose(part["eef_angvel"], jacr @ d.qvel, atol=1e-9)
+    body = m.body("object_main").id
+    np.testing.assert_allclose(part["object_pos"], d.xpos[body])
+    np.testing.assert_allclose(part["object_quat"], _wxyz_to_xyzw(d.xquat[body]))
+    np.testing.assert_allclose(part["gripper_to_object_pos"], d.site_xpos[site] - d.xpos[body])
+
+
+def test_state_is_current_after_a_step(cube_env):
+    """Kinematics are recomputed after integration: site position matches a fresh mj_forward."""
+    env = cube_env
+    env.step_vector(np.array([1.0, 1.0, 0, 0, 0, 0, 0, -1.0]))
+    obs = env.state_vector().copy()
+    mujoco.mj_forward(env._mj_model, env._mj_data)
+    np.testing.assert_allclose(obs, env.state_vector(), atol=1e-12)
+
+
+def test_robosuite_observables_and_gym_wrapper_give_the_same_vector(cube_env):
+    env = cube_env
+    obs = env.reset()
+    assert obs["robot0_proprio-state"].shape == (36,)
+    assert obs["object-state"].shape == (10,)
+    np.testing.assert_allclose(np.concatenate([obs["robot0_proprio-state"], obs["object-state"]]), env.state_vector())
+    wrapped = GymWrapper(env, keys=GYM_WRAPPER_KEYS)
+    flat, _ = wrapped.reset(seed=0)
+    assert flat.shape == (46,)
+    a = np.array([0.2, -0.1, 0.1, 0.3, 0, 0, 0, 0.5])
+    flat, *_ = wrapped.step(a)
+    np.testing.assert_allclose(flat, env.state_vector(), atol=1e-12)
+    # default keys: the same numbers, object block first
+    default = GymWrapper(env)
+    flat, *_ = default.step(a)
+    np.testing.assert_allclose(flat, np.concatenate([env.state_vector()[36:], env.state_vector()[:36]]), atol=1e-12)
