@@ -5,9 +5,13 @@ env registry (``robosuite.make("PandaGraspCube", robots="Panda")``) and the matc
 gymnasium ids (``gymnasium.make("rs_panda_grasp/PandaGraspCube-v0")``).
 """
 
-from rs_panda_grasp import controllers  # noqa: F401  (registers PAPER_JOINT_VELOCITY)
-from rs_panda_grasp.tasks import TASKS  # noqa: F401  (registers the robosuite envs)
-from rs_panda_grasp.gym_env import GraspGymEnv, register_gymnasium_envs
+from rs_panda_grasp.rendering import choose_gl_backend
+
+choose_gl_backend()  # before robosuite/MuJoCo are imported
+
+from rs_panda_grasp import controllers  # noqa: E402,F401  (registers PAPER_JOINT_VELOCITY)
+from rs_panda_grasp.tasks import TASKS  # noqa: E402,F401  (registers the robosuite envs)
+from rs_panda_grasp.gym_env import GraspGymEnv, register_gymnasium_envs  # noqa: E402
 
 register_gymnasium_envs()
 

@@ -1,0 +1,76 @@
+"""A demonstration rollout: the scripted grasp on a task, its reward terms printed, an MP4 written.
+
+    python -m rs_panda_grasp.demo [--env PandaGraspCube] [--policy scripted|random|zero|CHECKPOINT]
+                                  [--every 50] [-o runs/demo/PandaGraspCube.mp4] [--no-video]
+
+Shows, step by step, what the reward pays for (every term of Eq. 1-7, unweighted, and the
+weighted total), then renders the same rollout headless.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+import rs_panda_grasp  # noqa: F401
+from rs_panda_grasp.policies import load, parse_env_options
+from rs_panda_grasp.rewards import TERM_NAMES
+
+
+def rollout_table(env_name: str, policy_spec: str, env_options: dict, every: int, seed: int) -> dict:
+    """Run one episode, print the reward terms every ``every`` steps; return a summary."""
+    import robosuite
+
+    env = robosuite.make(env_name, robots="Panda", seed=seed, **env_options)
+    policy = load(policy_spec)
+    env.reset()
+    policy.reset(env)
+    obs = env.state_vector().copy()
+    short = {name: name.replace("reach_", "r.").replace("lift_", "l.").replace("gripper_", "g_") for name in TERM_NAMES}
+    print(f"{'step':>4} {'phase':<5} {'dist':>6} {'height':>6} " + " ".join(f"{short[n]:>10}" for n in TERM_NAMES) + f" {'reward':>7}")
+    total, success_steps, terms_sum = 0.0, 0, dict.fromkeys(TERM_NAMES, 0.0)
+    for t in range(env.horizon):
+        obs, reward, terminated, truncated, info = env.step_vector(policy(obs))
+        total += reward
+        success_steps += int(info["success"])
+        for name, value in info["terms"].items():
+            terms_sum[name] += value
+        if t % every == 0 or terminated or truncated:
+            row = " ".join(f"{info['terms'][n]:10.3f}" for n in TERM_NAMES)
+            print(f"{t:4d} {info['phase']:<5} {info['distance']:6.3f} {info['object_height']:6.3f} {row} {reward:7.3f}")
+        if terminated or truncated:
+            break
+    env.close()
+    print(f"episode return {total:.1f}, steps with success {success_steps}/{t + 1}")
+    return {"return": total, "success_steps": success_steps, "terms": terms_sum}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.demo", description=__doc__.split("\n")[0])
+    parser.add_argument("--env", default="PandaGraspCube")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE")
+    parser.add_argument("--policy", default="scripted", help="scripted, random, zero or a checkpoint path")
+    parser.add_argument("--every", type=int, default=50, help="print the terms every N steps")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("-o", "--output", help="video path (default runs/demo/<env>.mp4)")
+    parser.add_argument("--no-video", action="store_true")
+    args = parser.parse_args(argv)
+    try:
+        options = parse_env_options(args.env_option)
+        summary = rollout_table(args.env, args.policy, options, max(1, args.every), args.seed)
+        if not args.no_video:
+            from rs_panda_grasp.video import record
+
+            out = args.output or f"runs/demo/{args.env}.mp4"
+            result = record(args.env, load(args.policy), out, options, seed=args.seed)
+            print(f"wrote {result['path']} ({result['frames']} frames, {result['seconds']:.1f} s)")
+    except (FileNotFoundError, ValueError, TypeError, RuntimeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    return 0 if np.isfinite(summary["return"]) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,240 @@
+"""Evaluate a policy the way the paper reports it, episodes spread over processes.
+
+    python -m rs_panda_grasp.evaluate CHECKPOINT [--env NAME] [--env-option key=value ...]
+        [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz]
+
+CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
+of ``scripted``, ``random``, ``zero``. The deterministic policy runs with its saved
+normalisation. Reported (and written as JSON):
+
+* success rate (an episode succeeds if any step is grasped and lifted) with a 95% Wilson interval;
+* mean episode return and mean steps with success;
+* % of steps with any joint inside the 15% joint-limit band (paper Fig. 7);
+* mean |qddot| over arm joints and steps, and torque smoothness: mean |tau_t - tau_{t-1}|
+  of the commanded arm torques between policy steps, N m (Figs. 8-9);
+* steps with an obstacle collision, episodes with any;
+* time to first lift: seconds from the start to the first successful step (successful episodes).
+
+Episode ``i`` uses seed ``seed + i`` whatever the number of workers, so results reproduce.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing as mp
+import os
+import pathlib
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95% Wilson score interval for a binomial proportion (sound at 0/n and n/n)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
+    """One evaluation episode on the lean path; returns its metrics (and traces if asked)."""
+    env.rng = np.random.default_rng(seed)
+    env.reset()
+    policy.reset(env)
+    obs = env.state_vector().copy()
+    ret, success_steps, near_limit_steps, collision_steps = 0.0, 0, 0, 0
+    qacc_sum, dtau_sum, first_success = 0.0, 0.0, None
+    prev_tau = None
+    qvel_trace, tau_trace = [], []
+    steps = 0
+    for t in range(env.horizon):
+        obs, reward, terminated, truncated, info = env.step_vector(policy(obs))
+        steps += 1
+        ret += reward
+        tau = env._mj_data.ctrl[env._arm_act].copy()
+        if prev_tau is not None:
+            dtau_sum += float(np.mean(np.abs(tau - prev_tau)))
+        prev_tau = tau
+        qacc_sum += info["mean_abs_qacc"]
+        success_steps += int(info["success"])
+        near_limit_steps += int(bool(np.any(info["joints_near_limit"])))
+        collision_steps += int(info["collision"])
+        if info["success"] and first_success is None:
+            first_success = (t + 1) * env.control_timestep
+        if trace:
+            qvel_trace.append(obs[14:21].copy())
+            tau_trace.append(tau)
+        if terminated or truncated:
+            break
+    out: dict[str, Any] = {
+        "seed": seed,
+        "success": success_steps > 0,
+        "return": ret,
+        "steps": steps,
+        "success_steps": success_steps,
+        "near_limit_fraction": near_limit_steps / steps,
+        "mean_abs_qacc": qacc_sum / steps,
+        "torque_smoothness": dtau_sum / max(1, steps - 1),
+        "collision_steps": collision_steps,
+        "time_to_first_lift": first_success,
+    }
+    if trace:
+        out["trace"] = {"joint_velocity": np.array(qvel_trace), "torque": np.array(tau_trace)}
+    return out
+
+
+def _worker(job: tuple[str, str, dict, list[int], bool]) -> list[dict]:
+    policy_spec, env_name, env_options, seeds, trace_first = job
+    import torch
+
+    torch.set_num_threads(1)
+    import robosuite
+
+    import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.policies import load
+
+    policy = load(policy_spec)
+    env = robosuite.make(env_name, robots="Panda", **env_options)
+    results = [run_episode(env, policy, s, trace=(trace_first and i == 0)) for i, s in enumerate(seeds)]
+    env.close()
+    return results
+
+
+def summarise(episodes: list[dict]) -> dict[str, Any]:
+    """Aggregate per-episode metrics into the report's numbers."""
+    n = len(episodes)
+    wins = sum(e["success"] for e in episodes)
+    lo, hi = wilson_interval(wins, n)
+    lifts = [e["time_to_first_lift"] for e in episodes if e["time_to_first_lift"] is not None]
+    returns = np.array([e["return"] for e in episodes])
+    return {
+        "episodes": n,
+        "successes": wins,
+        "success_rate": wins / n if n else 0.0,
+        "success_rate_ci95": [lo, hi],
+        "mean_return": float(returns.mean()) if n else 0.0,
+        "std_return": float(returns.std()) if n else 0.0,
+        "mean_success_steps": float(np.mean([e["success_steps"] for e in episodes])) if n else 0.0,
+        "joint_limit_step_percent": 100.0 * float(np.mean([e["near_limit_fraction"] for e in episodes])) if n else 0.0,
+        "mean_abs_qacc": float(np.mean([e["mean_abs_qacc"] for e in episodes])) if n else 0.0,
+        "torque_smoothness": float(np.mean([e["torque_smoothness"] for e in episodes])) if n else 0.0,
+        "collision_steps": int(sum(e["collision_steps"] for e in episodes)),
+        "episodes_with_collision": int(sum(e["collision_steps"] > 0 for e in episodes)),
+        "time_to_first_lift_mean_s": float(np.mean(lifts)) if lifts else None,
+    }
+
+
+def evaluate(
+    policy_spec: str,
+    env_name: str | None = None,
+    env_options: dict | None = None,
+    episodes: int = 100,
+    seed: int = 0,
+    workers: int | None = None,
+    trace: bool = False,
+) -> dict[str, Any]:
+    """Evaluate ``policy_spec`` on ``env_name`` (default: the checkpoint's env) over ``episodes`` seeds."""
+    from rs_panda_grasp.policies import load
+
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
+    options = dict(getattr(probe, "env_options", {}) if env_name is None else {})
+    options.update(env_options or {})
+    env_name = env_name or getattr(probe, "env_name", None) or "PandaGraspCube"
+    from robosuite.environments.base import REGISTERED_ENVS
+
+    if env_name not in REGISTERED_ENVS:
+        raise ValueError(f"unknown env {env_name!r}")
+    workers = max(1, min(workers or min(2, os.cpu_count() or 1), episodes))
+    seeds = [seed + i for i in range(episodes)]
+    chunks = [seeds[i::workers] for i in range(workers)]
+    jobs = [(policy_spec, env_name, options, chunk, trace and k == 0) for k, chunk in enumerate(chunks)]
+    t0 = time.perf_counter()
+    if workers == 1:
+        parts = [_worker(jobs[0])]
+    else:
+        with mp.get_context("forkserver").Pool(workers) as pool:
+            parts = pool.map(_worker, jobs)
+    elapsed = time.perf_counter() - t0
+    per_episode = sorted((e for part in parts for e in part), key=lambda e: e["seed"])
+    traces = [e.pop("trace") for e in per_episode if "trace" in e]
+    result = {
+        "checkpoint": policy_spec,
+        "env": env_name,
+        "env_options": options,
+        "seed": seed,
+        "workers": workers,
+        "wall_seconds": elapsed,
+        **summarise(per_episode),
+        "per_episode": per_episode,
+    }
+    if traces:
+        result["trace"] = traces[0]
+    return result
+
+
+def _format(result: dict) -> str:
+    lo, hi = result["success_rate_ci95"]
+    lift = result["time_to_first_lift_mean_s"]
+    return "\n".join(
+        [
+            f"{result['checkpoint']} on {result['env']} {result['env_options'] or ''}",
+            f"  success            {result['successes']}/{result['episodes']} = {100 * result['success_rate']:.0f}% "
+            f"(95% CI {100 * lo:.0f}-{100 * hi:.0f}%)",
+            f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
+            f"  steps with success {result['mean_success_steps']:.1f} per episode",
+            f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps",
+            f"  mean |qddot|       {result['mean_abs_qacc']:.3f} rad/s^2",
+            f"  torque smoothness  {result['torque_smoothness']:.4f} N m per step",
+            f"  collisions         {result['collision_steps']} steps, {result['episodes_with_collision']} episodes",
+            f"  first lift         {'-' if lift is None else f'{lift:.2f} s'}",
+            f"  ({result['wall_seconds']:.1f} s on {result['workers']} worker(s))",
+        ]
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.policies import parse_env_options
+
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
+    parser.add_argument("checkpoint", help="checkpoint path, or scripted / random / zero")
+    parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
+    parser.add_argument("--json", help="write the results here (default: print only)")
+    parser.add_argument("--trace", help="also save joint velocities and torques of the first episode (.npz)")
+    args = parser.parse_args(argv)
+    try:
+        result = evaluate(
+            args.checkpoint, args.env, parse_env_options(args.env_option), args.episodes, args.seed,
+            args.workers, trace=bool(args.trace),
+        )
+    except (FileNotFoundError, ValueError, TypeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    trace = result.pop("trace", None)
+    print(_format(result))
+    if args.json:
+        path = pathlib.Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(result, indent=2))
+        os.replace(tmp, path)
+    if args.trace and trace is not None:
+        np.savez(args.trace, **trace)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,128 @@
+"""Policies that evaluation and video share: a trained checkpoint, the scripted grasp, random.
+
+Each policy has ``reset(env)`` (at every episode start) and ``__call__(obs) -> action``.
+A checkpoint policy applies its saved VecNormalize observation statistics, then acts
+deterministically, exactly as it would have been evaluated during training.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from typing import Any, Protocol
+
+import numpy as np
+
+from rs_panda_grasp.scripted import ScriptedGrasp
+from rs_panda_grasp.tasks.base import STATE_DIM, PandaGraspEnv
+
+BUILTIN = ("scripted", "random", "zero")
+
+
+class Policy(Protocol):
+    def reset(self, env: PandaGraspEnv) -> None: ...
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray: ...
+
+
+class ScriptedPolicy:
+    """The Jacobian-based scripted grasp (reaches, closes, lifts)."""
+
+    name = "scripted"
+
+    def __init__(self, **options: Any) -> None:
+        self.script = ScriptedGrasp(**options)
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        self.script.reset(env)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.script(obs)
+
+
+class RandomPolicy:
+    """Uniform random actions from a seeded generator."""
+
+    name = "random"
+
+    def __init__(self, seed: int = 0) -> None:
+        self.rng = np.random.default_rng(seed)
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        pass
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.rng.uniform(-1.0, 1.0, 8)
+
+
+class ZeroPolicy:
+    """Holds still with the gripper open: a floor for every metric."""
+
+    name = "zero"
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        pass
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.array([0, 0, 0, 0, 0, 0, 0, -1.0])
+
+
+class CheckpointPolicy:
+    """A trained SB3 policy with its observation normalisation, acting deterministically."""
+
+    def __init__(self, path: str | pathlib.Path) -> None:
+        from rs_panda_grasp.train import load_policy
+
+        self.path = pathlib.Path(path)
+        self.model, self.normalizer, self.stage_config = load_policy(self.path)
+        shape = tuple(self.model.observation_space.shape or ())
+        if shape != (STATE_DIM,):
+            raise ValueError(f"{self.path}: checkpoint expects observations of shape {shape}, the tasks give ({STATE_DIM},)")
+        if self.normalizer is None:
+            raise ValueError(
+                f"{self.path}: no vecnormalize.pkl beside the model; the policy was trained on normalised "
+                "observations and cannot be evaluated without their statistics"
+            )
+        self.name = str(self.path)
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        pass
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        normed = self.normalizer.normalize_obs(obs[None, :].astype(np.float32))
+        action, _ = self.model.predict(normed, deterministic=True)
+        return np.asarray(action, dtype=np.float64).reshape(-1)
+
+    @property
+    def env_name(self) -> str | None:
+        return self.stage_config.get("env")
+
+    @property
+    def env_options(self) -> dict:
+        return dict(self.stage_config.get("env_options") or {})
+
+
+def load(spec: str) -> Policy:
+    """``scripted``, ``random``, ``zero`` or a checkpoint path (stage dir, final/, step_N/ or model.zip)."""
+    if spec == "scripted":
+        return ScriptedPolicy()
+    if spec == "random":
+        return RandomPolicy()
+    if spec == "zero":
+        return ZeroPolicy()
+    path = pathlib.Path(spec)
+    if not path.exists():
+        raise FileNotFoundError(f"checkpoint {spec!r} does not exist (or use one of: {', '.join(BUILTIN)})")
+    return CheckpointPolicy(path)
+
+
+def parse_env_options(items: list[str] | None) -> dict:
+    """``key=value`` pairs from the command line; values parsed as YAML (numbers, lists, mappings)."""
+    import yaml
+
+    options: dict = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ValueError(f"env option {item!r} must look like key=value")
+        key, value = item.split("=", 1)
+        options[key.strip()] = yaml.safe_load(value)
+    return options

@@ -1,0 +1,173 @@
+"""Offscreen video of a policy: robosuite's renderer, imageio to write MP4 or GIF.
+
+    python -m rs_panda_grasp.video CHECKPOINT --env PandaGraspCube -o out.mp4
+        [--env-option key=value ...] [--episodes 1] [--camera frontview]
+        [--width 640] [--height 480] [--fps 25] [--frame-skip 10] [--seed 0] [--no-caption] [--viewer]
+
+CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
+of ``scripted``, ``random``, ``zero``. With ``--env`` omitted, a checkpoint's own training
+env and options are used. Headless by default (``MUJOCO_GL`` chosen on import, see
+:mod:`rs_panda_grasp.rendering`); ``--viewer`` uses robosuite's on-screen renderer.
+The policy runs at 250 Hz; ``--frame-skip 10`` keeps every 10th step, so 25 fps is real time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+import rs_panda_grasp  # noqa: F401  (chooses MUJOCO_GL, registers tasks)
+from rs_panda_grasp.policies import Policy, load, parse_env_options
+from rs_panda_grasp.rendering import render_error_hint
+
+
+def caption(frame: np.ndarray, text: str, ok: bool) -> np.ndarray:
+    """Burn a one-line caption (step, phase, success) into the frame's top-left corner."""
+    import cv2
+
+    out = np.ascontiguousarray(frame)
+    scale = max(0.4, frame.shape[0] / 800)
+    thickness = max(1, int(round(scale * 2)))
+    (w, h), _ = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
+    cv2.rectangle(out, (4, 4), (12 + w, 14 + h), (0, 0, 0), -1)
+    colour = (80, 230, 80) if ok else (240, 240, 240)
+    cv2.putText(out, text, (8, 8 + h), cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thickness, cv2.LINE_AA)
+    return out
+
+
+def _writer(path: pathlib.Path, fps: int):
+    import imageio.v2 as imageio
+
+    if path.suffix.lower() == ".gif":
+        return imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
+    if path.suffix.lower() in (".mp4", ".m4v", ".mov", ".mkv"):
+        return imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8)
+    raise ValueError(f"output {path} must end in .mp4 or .gif")
+
+
+def record(
+    env_name: str,
+    policy: Policy,
+    path: str | pathlib.Path,
+    env_options: dict | None = None,
+    episodes: int = 1,
+    camera: str = "frontview",
+    width: int = 640,
+    height: int = 480,
+    fps: int = 25,
+    frame_skip: int = 10,
+    seed: int = 0,
+    show_caption: bool = True,
+    max_steps: int | None = None,
+) -> dict:
+    """Roll out ``policy`` and write every ``frame_skip``-th frame; returns frame count, successes, timing."""
+    import robosuite
+
+    path = pathlib.Path(path)
+    if frame_skip < 1 or fps < 1 or width < 16 or height < 16 or episodes < 1:
+        raise ValueError("frame_skip, fps and episodes must be >= 1 and width, height >= 16")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    options = dict(env_options or {})
+    options.update(has_offscreen_renderer=True, seed=seed)
+    env = robosuite.make(env_name, robots="Panda", **options)
+    if camera not in env.sim.model.camera_names:
+        raise ValueError(f"unknown camera {camera!r}; cameras: {', '.join(env.sim.model.camera_names)}")
+    frames, successes, t0 = 0, [], time.perf_counter()
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    writer = _writer(tmp, fps)
+    try:
+        for episode in range(episodes):
+            env.rng = np.random.default_rng(seed + episode)
+            env.reset()
+            policy.reset(env)
+            obs = env.state_vector().copy()
+            success_steps = 0
+            steps = max_steps or env.horizon
+            for t in range(steps):
+                obs, _, terminated, truncated, info = env.step_vector(policy(obs))
+                success_steps += int(info["success"])
+                if t % frame_skip == 0 or terminated or truncated:
+                    try:
+                        frame = env.sim.render(width=width, height=height, camera_name=camera)[::-1]
+                    except Exception as error:  # no GL context: name the missing package
+                        raise RuntimeError(render_error_hint(error)) from error
+                    if show_caption:
+                        text = f"ep {episode + 1} step {t + 1:3d}  {info['phase']}" + ("  SUCCESS" if info["success"] else "")
+                        frame = caption(frame, text, info["success"])
+                    writer.append_data(frame)
+                    frames += 1
+                if terminated or truncated:
+                    break
+            successes.append(success_steps > 0)
+    finally:
+        writer.close()
+        env.close()
+    os.replace(tmp, path)
+    return {"path": str(path), "frames": frames, "successes": successes, "seconds": time.perf_counter() - t0}
+
+
+def view(env_name: str, policy: Policy, env_options: dict | None, episodes: int, seed: int, camera: str) -> None:
+    """On-screen playback with robosuite's own viewer (needs a display)."""
+    import robosuite
+
+    if not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
+        raise RuntimeError("--viewer needs a display (DISPLAY is not set); write a video with -o instead")
+    options = dict(env_options or {})
+    options.update(has_renderer=True, render_camera=camera, seed=seed)
+    env = robosuite.make(env_name, robots="Panda", **options)
+    for _ in range(episodes):
+        env.reset()
+        policy.reset(env)
+        obs, done = env.state_vector().copy(), False
+        while not done:
+            _, _, done, _ = env.step(policy(obs))
+            obs = env.state_vector().copy()
+            env.render()
+    env.close()
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.video", description="Offscreen video of a policy.")
+    parser.add_argument("checkpoint", help="checkpoint path, or scripted / random / zero")
+    parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
+    parser.add_argument("-o", "--output", default="runs/videos/policy.mp4", help=".mp4 or .gif")
+    parser.add_argument("--episodes", type=int, default=1)
+    parser.add_argument("--camera", default="frontview")
+    parser.add_argument("--width", type=int, default=640)
+    parser.add_argument("--height", type=int, default=480)
+    parser.add_argument("--fps", type=int, default=25)
+    parser.add_argument("--frame-skip", type=int, default=10, help="keep every N-th policy step (250 Hz)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--no-caption", action="store_true")
+    parser.add_argument("--viewer", action="store_true", help="on-screen robosuite viewer instead of a file")
+    args = parser.parse_args(argv)
+    try:
+        policy = load(args.checkpoint)
+        env_name = args.env or getattr(policy, "env_name", None) or "PandaGraspCube"
+        options = dict(getattr(policy, "env_options", {}) if not args.env else {})
+        options.update(parse_env_options(args.env_option))
+        if args.viewer:
+            view(env_name, policy, options, args.episodes, args.seed, args.camera)
+            return 0
+        result = record(
+            env_name, policy, args.output, options, args.episodes, args.camera, args.width, args.height,
+            args.fps, args.frame_skip, args.seed, not args.no_caption,
+        )
+    except (FileNotFoundError, ValueError, TypeError, RuntimeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(
+        f"wrote {result['path']}: {result['frames']} frames, {args.episodes} episode(s), "
+        f"success {sum(result['successes'])}/{len(result['successes'])}, {result['seconds']:.1f} s"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
