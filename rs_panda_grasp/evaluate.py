@@ -53,6 +53,7 @@ def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
     ret, success_steps, near_limit_steps, collision_steps = 0.0, 0, 0, 0
     qacc_sum, dtau_sum, first_success = 0.0, 0.0, None
     prev_tau = None
+    per_joint = np.zeros(7)
     qvel_trace, tau_trace = [], []
     steps = 0
     for t in range(env.horizon):
@@ -66,6 +67,7 @@ def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
         qacc_sum += info["mean_abs_qacc"]
         success_steps += int(info["success"])
         near_limit_steps += int(bool(np.any(info["joints_near_limit"])))
+        per_joint += info["joints_near_limit"]
         collision_steps += int(info["collision"])
         if info["success"] and first_success is None:
             first_success = (t + 1) * env.control_timestep
@@ -81,6 +83,7 @@ def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
         "steps": steps,
         "success_steps": success_steps,
         "near_limit_fraction": near_limit_steps / steps,
+        "near_limit_fraction_per_joint": (per_joint / steps).tolist(),
         "mean_abs_qacc": qacc_sum / steps,
         "torque_smoothness": dtau_sum / max(1, steps - 1),
         "collision_steps": collision_steps,
@@ -124,6 +127,9 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         "std_return": float(returns.std()) if n else 0.0,
         "mean_success_steps": float(np.mean([e["success_steps"] for e in episodes])) if n else 0.0,
         "joint_limit_step_percent": 100.0 * float(np.mean([e["near_limit_fraction"] for e in episodes])) if n else 0.0,
+        "joint_limit_step_percent_per_joint": (
+            (100.0 * np.mean([e["near_limit_fraction_per_joint"] for e in episodes], axis=0)).tolist() if n else [0.0] * 7
+        ),
         "mean_abs_qacc": float(np.mean([e["mean_abs_qacc"] for e in episodes])) if n else 0.0,
         "torque_smoothness": float(np.mean([e["torque_smoothness"] for e in episodes])) if n else 0.0,
         "collision_steps": int(sum(e["collision_steps"] for e in episodes)),

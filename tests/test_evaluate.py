@@ -1,0 +1,52 @@
+"""Evaluation metrics and JSON on built-in policies (checkpoint evaluation: test_checkpoints.py)."""
+
+import json
+
+import pytest
+
+from rs_panda_grasp.evaluate import main, summarise, wilson_interval
+
+
+def test_wilson_interval_bounds():
+    lo, hi = wilson_interval(10, 10)
+    assert hi == 1.0 and 0.65 < lo < 0.75
+    lo, hi = wilson_interval(0, 10)
+    assert lo == 0.0 and 0.25 < hi < 0.35
+    lo, hi = wilson_interval(5, 10)
+    assert lo < 0.5 < hi
+
+
+def test_scripted_and_zero_policies_score_as_expected(tmp_path):
+    out = tmp_path / "eval.json"
+    assert main(["scripted", "--episodes", "2", "--workers", "2", "--json", str(out), "--env-option", "horizon=450"]) == 0
+    result = json.loads(out.read_text())
+    assert result["episodes"] == 2 and result["success_rate"] == 1.0
+    assert 0 < result["time_to_first_lift_mean_s"] < 450 / 250
+    assert 0.0 <= result["joint_limit_step_percent"] <= 100.0
+    assert len(result["joint_limit_step_percent_per_joint"]) == 7
+    assert result["mean_abs_qacc"] > 0 and result["torque_smoothness"] > 0
+    assert result["collision_steps"] == 0
+    assert [e["seed"] for e in result["per_episode"]] == [0, 1]
+    assert main(["zero", "--episodes", "1", "--json", str(out), "--env-option", "horizon=50"]) == 0
+    zero = json.loads(out.read_text())
+    assert zero["success_rate"] == 0.0 and zero["time_to_first_lift_mean_s"] is None
+    assert zero["success_rate_ci95"][0] == 0.0
+
+
+def test_summarise_aggregates():
+    eps = [
+        {"success": True, "return": 10.0, "success_steps": 5, "near_limit_fraction": 0.5, "near_limit_fraction_per_joint": [0.5] + [0] * 6,
+         "mean_abs_qacc": 1.0, "torque_smoothness": 0.1, "collision_steps": 2, "time_to_first_lift": 1.0},
+        {"success": False, "return": 0.0, "success_steps": 0, "near_limit_fraction": 0.0, "near_limit_fraction_per_joint": [0] * 7,
+         "mean_abs_qacc": 3.0, "torque_smoothness": 0.3, "collision_steps": 0, "time_to_first_lift": None},
+    ]
+    s = summarise(eps)
+    assert s["success_rate"] == 0.5 and s["mean_return"] == 5.0
+    assert s["joint_limit_step_percent"] == pytest.approx(25.0)
+    assert s["joint_limit_step_percent_per_joint"][0] == pytest.approx(25.0)
+    assert s["episodes_with_collision"] == 1 and s["time_to_first_lift_mean_s"] == 1.0
+
+
+def test_bad_checkpoint_is_a_clear_error(tmp_path, capsys):
+    assert main([str(tmp_path / "missing.zip")]) == 2
+    assert "does not exist" in capsys.readouterr().err
