@@ -4,7 +4,9 @@ It proves a task solvable with the paper's controller and action space, and give
 reference behaviour for tests, videos and the obstacle scene (it comes straight down on
 the object). Waypoints for the grip site: above the object, down to it, close, lift.
 Joint velocities come from damped least squares on the grip-site Jacobian, holding the
-initial hand orientation; they are then scaled into the [-1, 1] action.
+initial hand orientation; they are then scaled into the [-1, 1] action. Until the fingers
+close, the object's own horizontal velocity is fed forward, so the same script meets an
+object carried by the conveyor instead of trailing behind it.
 """
 
 from __future__ import annotations
@@ -59,8 +61,10 @@ class ScriptedGrasp:
         d = env._mj_data
         grip = d.site_xpos[env._grip_site].copy()
         obj = d.xpos[env._object_body].copy()
-        if self.track_object and self.stage in ("approach", "descend"):
+        feed_forward = np.zeros(3)
+        if self.track_object and self.stage in ("approach", "descend", "close"):
             self.target_xy = obj[:2].copy()
+            feed_forward[:2] = d.qvel[env._object_qvel : env._object_qvel + 2]
         gripper = -1.0
         if self.stage == "approach":
             target = np.array([*self.target_xy, obj[2] + self.approach_height])
@@ -80,7 +84,7 @@ class ScriptedGrasp:
             gripper = 1.0
             z = env.object_rest_z + (self.lift_to if self.stage == "lift" else 0.0)
             target = np.array([grip[0], grip[1], max(z, grip[2]) if self.stage == "lift" else grip[2]])
-        v = self.gain * (target - grip)
+        v = self.gain * (target - grip) + feed_forward
         speed = np.linalg.norm(v)
         if speed > self.max_speed:
             v *= self.max_speed / speed

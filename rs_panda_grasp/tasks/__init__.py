@@ -1,9 +1,36 @@
 """Task variants, one small file per object family; importing registers them in robosuite."""
 
 from rs_panda_grasp.tasks.base import GYM_WRAPPER_KEYS, PAPER_Q0, STATE_DIM, STATE_LAYOUT, PandaGraspEnv
-from rs_panda_grasp.tasks.cube import PandaGraspCube
+from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
+from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
+from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
+from rs_panda_grasp.tasks.obstacles import PandaGraspObstacles
+from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
 
 #: Every registered task, by robosuite name.
-TASKS = {cls.__name__: cls for cls in (PandaGraspCube,)}
+TASKS = {
+    cls.__name__: cls
+    for cls in (
+        PandaGraspCube,
+        PandaGraspSmallCube,
+        PandaGraspCylinder,
+        PandaGraspScrewdriver,
+        PandaGraspMovingCube,
+        PandaGraspObstacles,
+    )
+}
 
-__all__ = ["GYM_WRAPPER_KEYS", "PAPER_Q0", "STATE_DIM", "STATE_LAYOUT", "TASKS", "PandaGraspCube", "PandaGraspEnv"]
+__all__ = [
+    "GYM_WRAPPER_KEYS",
+    "PAPER_Q0",
+    "STATE_DIM",
+    "STATE_LAYOUT",
+    "TASKS",
+    "PandaGraspCube",
+    "PandaGraspCylinder",
+    "PandaGraspEnv",
+    "PandaGraspMovingCube",
+    "PandaGraspObstacles",
+    "PandaGraspScrewdriver",
+    "PandaGraspSmallCube",
+]

@@ -72,6 +72,11 @@ GYM_WRAPPER_KEYS = ["robot0_proprio-state", "object-state"]
 PROPRIO_KEYS = tuple(list(STATE_LAYOUT)[:8])
 OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
 
+#: Objects must start at least this far (m) inside the table edge.
+_TABLE_EDGE_MARGIN = 0.05
+#: Joint noise never puts a joint closer than this (rad) to its limit.
+_JOINT_NOISE_LIMIT_MARGIN = 1e-3
+
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
 
 # Options of ManipulationEnv that users may still pass through (rendering, cameras, seed...).
@@ -82,12 +87,30 @@ _PASSTHROUGH = {
 }
 
 
+def _xy_option(name: str, value: Any) -> np.ndarray:
+    """Parse an (x, y) option (tuple or YAML list) into a finite float array, naming the option on error."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be two numbers (x, y) in metres, got {value!r}") from None
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be two finite numbers (x, y) in metres, got {value!r}")
+    return arr
+
+
 class PandaGraspEnv(ManipulationEnv):
     """A Panda grasps an object on a table and lifts it, driven by the paper's joint-velocity controller.
 
     Args (all keyword):
         robots: must be ``"Panda"`` (the gains and state are the Panda's).
         object_xy: nominal (x, y) of the object on the table, metres, world frame.
+        object_offset: (dx, dy) metres added to the nominal position every episode: the paper's
+            fixed displacements (+-8 cm in Table 2, +10 cm and +20 cm in Table 3).
+        object_xy_range: (rx, ry) metres: each episode the object starts uniformly at random in
+            [-rx, rx] x [-ry, ry] around the (offset) nominal position. Default (0, 0).
+        joint_noise: initial-joint noise as a fraction of each joint's range (paper: 2%, Table 2):
+            q_i = q0_i + u_i * joint_noise * (high_i - low_i), u_i ~ U(-1, 1) independently per
+            joint, then clipped to stay 1e-3 rad inside the joint limits. Default 0.
         reward: term name -> weight (see :mod:`rs_panda_grasp.rewards`); default the paper's baseline.
         distance_scale: s in r_d = 1 - tanh(s d). Default 10 (the authors' code): with the paper's
             s = 1, r_d changes by only 0.025 between 2.5 cm and contact, so the last few centimetres
@@ -118,6 +141,9 @@ class PandaGraspEnv(ManipulationEnv):
         robots: str | Sequence[str] = "Panda",
         *,
         object_xy: Sequence[float] | None = None,
+        object_offset: Sequence[float] = (0.0, 0.0),
+        object_xy_range: Sequence[float] = (0.0, 0.0),
+        joint_noise: float = 0.0,
         reward: Mapping[str, float] | None = None,
         distance_scale: float = 10.0,
         velocity_radius: float = 0.08,
@@ -149,9 +175,21 @@ class PandaGraspEnv(ManipulationEnv):
         robot_list = [robots] if isinstance(robots, str) else list(robots)
         if robot_list != ["Panda"]:
             raise ValueError(f"{type(self).__name__} supports robots='Panda' only, got {robots!r}")
-        self.object_xy = np.array(self.default_object_xy if object_xy is None else object_xy, dtype=np.float64)
-        if self.object_xy.shape != (2,):
-            raise ValueError(f"object_xy must be (x, y), got {object_xy!r}")
+        self.object_xy = _xy_option("object_xy", self.default_object_xy if object_xy is None else object_xy)
+        self.object_offset = _xy_option("object_offset", object_offset)
+        self.object_xy_range = _xy_option("object_xy_range", object_xy_range)
+        if np.any(self.object_xy_range < 0):
+            raise ValueError(f"object_xy_range must be non-negative (rx, ry), got {object_xy_range!r}")
+        reach = np.abs(self.object_xy + self.object_offset) + self.object_xy_range
+        half_table = 0.5 * np.array(self.table_full_size[:2]) - _TABLE_EDGE_MARGIN
+        if np.any(reach > half_table):
+            raise ValueError(
+                f"object_xy + object_offset +- object_xy_range reaches (x, y) = +-{reach.round(3).tolist()} m, "
+                f"off the table (|x|, |y| must stay within {half_table.round(3).tolist()} m)"
+            )
+        if isinstance(joint_noise, bool) or not isinstance(joint_noise, (int, float)) or not 0.0 <= joint_noise < 0.5:
+            raise ValueError(f"joint_noise must be a fraction of the joint range in [0, 0.5), got {joint_noise!r}")
+        self.joint_noise = float(joint_noise)
         self.reward_weights = R.validate_weights(R.BASELINE_WEIGHTS if reward is None else reward)
         for name, value in (
             ("distance_scale", distance_scale),
@@ -210,8 +248,15 @@ class PandaGraspEnv(ManipulationEnv):
         return []
 
     def _object_reset_xy(self) -> np.ndarray:
-        """Where the object starts this episode; subclasses add offsets and randomisation."""
-        return self.object_xy.copy()
+        """Where the object starts this episode: nominal + offset + uniform noise from ``self.rng``."""
+        xy = self.object_xy + self.object_offset
+        if np.any(self.object_xy_range > 0):
+            xy = xy + self.rng.uniform(-self.object_xy_range, self.object_xy_range)
+        return xy
+
+    def _object_support_z(self) -> float:
+        """Height of the surface the object rests on at reset (the table top; the conveyor overrides)."""
+        return self.table_top_z
 
     def _object_reset_quat(self) -> np.ndarray:
         """Initial orientation (w, x, y, z) of the object."""
@@ -314,8 +359,15 @@ class PandaGraspEnv(ManipulationEnv):
     def _reset_internal(self) -> None:
         super()._reset_internal()
         d = self.sim.data
+        if self.joint_noise > 0:
+            span = self._joint_high - self._joint_low
+            q = self.initial_qpos + self.rng.uniform(-1.0, 1.0, 7) * self.joint_noise * span
+            d.qpos[self._arm_qpos] = np.clip(
+                q, self._joint_low + _JOINT_NOISE_LIMIT_MARGIN, self._joint_high - _JOINT_NOISE_LIMIT_MARGIN
+            )
         xy = self._object_reset_xy()
-        z = self.table_top_z - float(self.object.bottom_offset[2])
+        self.object_start_xy = xy
+        z = self._object_support_z() - float(self.object.bottom_offset[2])
         d.qpos[self._object_qpos : self._object_qpos + 3] = [xy[0], xy[1], z]
         d.qpos[self._object_qpos + 3 : self._object_qpos + 7] = self._object_reset_quat()
         d.qvel[self._object_qvel : self._object_qvel + 6] = 0.0
@@ -328,7 +380,7 @@ class PandaGraspEnv(ManipulationEnv):
         self._last_info = {}
 
     def _reset_scene(self) -> None:
-        """Place scene objects at reset (subclasses)."""
+        """Place scene objects at reset (subclasses); ``self.object_start_xy`` is this episode's object spot."""
 
     # ----------------------------------------------------------------- state
     @property

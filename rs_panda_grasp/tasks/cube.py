@@ -16,3 +16,10 @@ class PandaGraspCube(PandaGraspEnv):
     def _make_object(self) -> BoxObject:
         half = self.cube_size / 2
         return BoxObject(name="object", size=[half, half, half], rgba=[0.85, 0.2, 0.2, 1.0], density=1000.0)
+
+
+class PandaGraspSmallCube(PandaGraspCube):
+    """The 4 cm cube of the paper's Table 1: same spot, two thirds the width of the nominal cube."""
+
+    description = "small 4 cm cube at the nominal spot (Table 1)"
+    cube_size = 0.04
