@@ -55,7 +55,17 @@ def success_reward(success: bool) -> float:
 
 
 def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tolerance: float) -> np.ndarray:
-    """Per-joint flag: True where the joint is within ``tolerance`` * (its range) of either limit (Eq. 5)."""
+    """Per-joint flag of Eq. 5: True where min(q - low, high - q) < tolerance * (high - low).
+
+    The tolerance is measured as the distance to the *nearer* limit against a fraction of the
+    joint's *range* (strictly less: a joint exactly on the band edge is not flagged). The paper
+    writes |q_lim - q| < tol |q_lim|, a band relative to the limit's magnitude; on the Panda
+    that is 0.43 rad at joint 1's +-2.90 limits but 0.003 rad at joint 6's lower limit (-0.0175)
+    and 0.01 rad at joint 4's upper limit (-0.07), so it would never fire at limits near zero.
+    Against the range, tol = 15% gives every joint a band in proportion to its travel: 0.87 rad
+    (joints 1, 3, 5, 7), 0.53 (joint 2), 0.45 (joint 4), 0.57 (joint 6). At the authors' q0,
+    joint 4 sits 0.454 rad from its lower limit, just outside its band.
+    """
     band = tolerance * (high - low)
     return ((q - low) < band) | ((high - q) < band)
 

@@ -24,7 +24,10 @@ class ScriptedGrasp:
     """Stateful scripted policy; call :meth:`reset` at every episode start."""
 
     approach_height: float = 0.10
-    grasp_depth: float = 0.0
+    #: Grip-site target below the object's origin (negative: above). The palm's collision mesh
+    #: reaches to 2.2 cm above the grip site, so grasping a 6 cm cube at its centre presses the
+    #: palm onto its top (and a conveyor cube off its course); 1 cm higher clears it.
+    grasp_depth: float = -0.01
     lift_to: float = 0.18
     close_steps: int = 40
     gain: float = 10.0
@@ -84,10 +87,11 @@ class ScriptedGrasp:
             gripper = 1.0
             z = env.object_rest_z + (self.lift_to if self.stage == "lift" else 0.0)
             target = np.array([grip[0], grip[1], max(z, grip[2]) if self.stage == "lift" else grip[2]])
-        v = self.gain * (target - grip) + feed_forward
+        v = self.gain * (target - grip)
         speed = np.linalg.norm(v)
         if speed > self.max_speed:
             v *= self.max_speed / speed
+        v += feed_forward
         qdot = self._joint_velocity(v)
         arm = np.clip(qdot / env._law.max_joint_velocity, -1.0, 1.0)
         return np.concatenate([arm, [gripper]])

@@ -19,10 +19,14 @@ from rs_panda_grasp.tasks.cube import PandaGraspCube
 #: Belt slab half-sizes (m): 16 cm wide (x), 50 cm long (y, along the motion), 1 cm thick.
 BELT_HALF_SIZE = (0.08, 0.25, 0.005)
 BELT_TABLE_GAP = 0.001
-#: Velocity-actuator gain (N s/m) and force bound (N): a 6 ms time constant on the 1.6 kg belt,
-#: and ample margin over the friction a grasped cube can drag on it.
-BELT_KV = 250.0
-BELT_FORCE_LIMIT = 100.0
+#: The drive's reflected inertia (motor, gearbox, rollers) as slide-joint armature, kg. It makes
+#: the belt as stiff as a geared drive against what the hand does to the cube, and lets the
+#: velocity loop be stiff under MuJoCo's explicit Euler actuator update (kv dt / M = 0.46).
+BELT_DRIVE_INERTIA = 20.0
+#: Velocity-actuator gain (N s/m) and force bound (N): a 4 ms time constant; pressing the cube
+#: into the belt with 50 N at friction 1 slows it by 1 cm/s.
+BELT_KV = 5000.0
+BELT_FORCE_LIMIT = 300.0
 #: Speeds beyond this would carry the cube out of reach within one 2.4 s episode.
 MAX_CONVEYOR_SPEED = 0.5
 
@@ -54,7 +58,9 @@ class PandaGraspMovingCube(PandaGraspCube):
             rgba=[0.15, 0.15, 0.17, 1.0],
             density=2000.0,  # rubber-and-fabric belt: 1.6 kg
             friction=[1.0, 0.005, 0.0001],
-            joints=[dict(type="slide", axis="0 1 0", damping="0", limited="false")],
+            joints=[
+                dict(type="slide", axis="0 1 0", damping="0", limited="false", armature=str(BELT_DRIVE_INERTIA))
+            ],
         )
         return [self.belt]
 
