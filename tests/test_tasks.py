@@ -158,3 +158,16 @@ def test_obstacles_follow_the_cube_and_validate_the_gap(make_env):
     np.testing.assert_allclose(centres[:, :2], [[0.05, -0.08 + 0.15], [0.05, -0.08 - 0.15]], atol=1e-9)
     with pytest.raises(ValueError, match="obstacle_gap"):
         robosuite.make("PandaGraspObstacles", robots="Panda", obstacle_gap=0.04)
+
+
+def test_docs_list_every_task_with_its_picture():
+    import pathlib
+
+    from rs_panda_grasp.tasks.gallery import task_table
+
+    docs = pathlib.Path(__file__).resolve().parents[1] / "docs"
+    text = (docs / "tasks.md").read_text()
+    assert task_table(TASKS) in text  # regenerate with python -m rs_panda_grasp.tasks.gallery
+    for name in TASKS:
+        png = docs / "img" / f"{name}.png"
+        assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
