@@ -1,0 +1,30 @@
+# Section 6: the base task with SAC (paper: succeeds within 2M steps, slower per wall-clock hour than PPO).
+#
+#   python -m rs_panda_grasp.curriculum configs/sac_base.yaml  (output: runs/sac_base/base/)
+#
+# Here SAC trains at ~100 steps/s (one 512-sample update of actor and twin 128-128 critics per
+# env step on one core), so 2M steps take ~5-6 h.
+run: sac_base
+defaults:
+  algo: sac
+  n_envs: 4
+  policy:
+    pi: [64, 64]
+    qf: [128, 128]
+    activation: relu
+  sac:
+    learning_rate: 3.0e-4
+    buffer_size: 100000          # Table 4: replay buffer 1e5
+    learning_starts: 10000
+    batch_size: 512
+    tau: 0.005
+    gamma: 0.99
+    train_freq: 1
+    gradient_steps: -1           # one update per env step collected (across envs)
+    ent_coef: auto
+    target_entropy: -8.0         # -dim(A)
+    target_update_interval: 1
+  checkpoint_every: 100000
+stages:
+  - name: base
+    timesteps: 2000000

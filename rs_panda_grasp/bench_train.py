@@ -1,0 +1,170 @@
+"""Training throughput of SB3 PPO and SAC on this machine, beside the env-only rate (a benchmark, not a test).
+
+    python -m rs_panda_grasp.bench_train [--ppo-envs 8 16] [--sac-envs 4] [--subproc-envs 2 4]
+                                         [--rollouts 4] [--sac-steps 3000] [--profile] [--json out.json]
+
+Rows, all measured in this one run, on the default stage config (Table 4 hyperparameters):
+* env only: one GraspGymEnv, random actions, one process (the bound for anything below);
+* VecEnv only: n envs in a DummyVecEnv with EpisodeStats and VecNormalize, random actions;
+* PPO training steps/s (DummyVecEnv, and SubprocVecEnv when asked), after one warm-up rollout;
+* PPO with the clipped Gaussian instead of the tanh-squashed one (same n_envs as the first row);
+* SAC training steps/s after its replay buffer holds ``learning_starts`` steps.
+``--profile`` prints where a short PPO run spends its time (cProfile), grouped by component.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import json
+import pstats
+import time
+from typing import Any
+
+import numpy as np
+import torch as th
+
+from rs_panda_grasp.config import make_stage
+from rs_panda_grasp.train import build_model, make_env, make_vec_env
+
+
+class Timer:
+    """Wall and CPU time of this process over a block: the machine is shared, so CPU time is the steadier measure."""
+
+    def __enter__(self) -> "Timer":
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.wall, self.cpu = time.perf_counter() - self.wall, time.process_time() - self.cpu
+
+    def rates(self, steps: int) -> tuple[float, float]:
+        return steps / self.wall, steps / max(self.cpu, 1e-9)
+
+
+def env_only_rate(steps: int) -> tuple[float, float]:
+    """Steps/s of one env in this process, random actions, resets at the horizon."""
+    env = make_env("PandaGraspCube", {})
+    actions = np.random.default_rng(0).uniform(-1, 1, size=(1024, 8)).astype(np.float32)
+    env.reset(seed=0)
+    with Timer() as timer:
+        for i in range(steps):
+            _, _, terminated, truncated, _ = env.step(actions[i % 1024])
+            if terminated or truncated:
+                env.reset()
+    env.close()
+    return timer.rates(steps)
+
+
+def vec_env_rate(n_envs: int, steps: int) -> tuple[float, float]:
+    """Steps/s of the training VecEnv stack (DummyVecEnv + EpisodeStats + VecNormalize) with random actions."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    venv = VecNormalize(make_vec_env(make_stage({"n_envs": n_envs})))
+    venv.reset()
+    actions = np.random.default_rng(0).uniform(-1, 1, size=(64, n_envs, 8)).astype(np.float32)
+    n = max(1, steps // n_envs)
+    with Timer() as timer:
+        for i in range(n):
+            venv.step(actions[i % 64])
+    venv.close()
+    return timer.rates(n * n_envs)
+
+
+def training_rate(overrides: dict[str, Any], warmup: int, measured: int) -> tuple[float, float]:
+    """Training steps/s of the stage's algorithm: ``warmup`` steps untimed, then ``measured`` timed."""
+    stage = make_stage(overrides)
+    th.set_num_threads(stage.config["torch_threads"])
+    venv = make_vec_env(stage)
+    model, _ = build_model(stage, venv)
+    model.learn(warmup)
+    start = model.num_timesteps
+    with Timer() as timer:
+        model.learn(measured, reset_num_timesteps=False)
+    venv.close()
+    return timer.rates(model.num_timesteps - start)
+
+
+def profile_ppo(n_envs: int, steps: int) -> None:
+    """cProfile a short PPO run; print cumulative time of the main components and the top functions."""
+    stage = make_stage({"n_envs": n_envs})
+    th.set_num_threads(1)
+    venv = make_vec_env(stage)
+    model, _ = build_model(stage, venv)
+    model.learn(1800)
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    prof.enable()
+    model.learn(steps, reset_num_timesteps=False)
+    prof.disable()
+    wall = time.perf_counter() - t0
+    stats = pstats.Stats(prof)
+    cum = {f"{path}:{line}({fn})": v[3] for (path, line, fn), v in stats.stats.items()}
+    own = {f"{path}:{line}({fn})": v[2] for (path, line, fn), v in stats.stats.items()}
+
+    def cumulative(suffix: str) -> float:
+        return max((t for k, t in cum.items() if k.endswith(suffix)), default=0.0)
+
+    print(f"\ncProfile of PPO, {n_envs} envs, {steps} steps, {wall:.1f} s wall (profiling slows Python ~1.5-2x):")
+    rows = [
+        ("collect_rollouts (all of the stepping)", cumulative("(collect_rollouts)")),
+        ("  env.step of the VecEnv stack", cumulative("vec_normalize.py:182(step_wait)") or cumulative("(step_wait)")),
+        ("    PandaGraspEnv.step_vector", cumulative("(step_vector)")),
+        ("  policy forward (policy(obs_tensor))", cumulative("policies.py:650(forward)") or cumulative("(forward)")),
+        ("  rollout_buffer.add", cumulative("(add)")),
+        ("  obs_as_tensor", cumulative("(obs_as_tensor)")),
+        ("  callback.on_step", cumulative("callbacks.py:114(on_step)") or cumulative("(on_step)")),
+        ("train (PPO update)", cumulative("ppo.py:169(train)") or cumulative("(train)")),
+    ]
+    for label, t in rows:
+        if t:
+            print(f"  {label:<50} {t:7.2f} s  {t / wall:5.1%}")
+    print("  top 15 functions by own time:")
+    for key, t in sorted(own.items(), key=lambda kv: -kv[1])[:15]:
+        print(f"    {t:6.2f} s  {key[-90:]}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--env-steps", type=int, default=6000)
+    parser.add_argument("--ppo-envs", type=int, nargs="*", default=[8, 16])
+    parser.add_argument("--subproc-envs", type=int, nargs="*", default=[])
+    parser.add_argument("--sac-envs", type=int, nargs="*", default=[4])
+    parser.add_argument("--rollouts", type=int, default=4, help="timed PPO rollouts of 1,800 steps")
+    parser.add_argument("--sac-steps", type=int, default=2000, help="timed SAC steps")
+    parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
+    parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--json", help="also write the rows here")
+    args = parser.parse_args(argv)
+
+    rows: list[tuple[str, float, float]] = []
+    print(f"{'':<58} {'steps/s':>8} {'per CPU-s':>10}  (CPU-s: this process only)")
+
+    def report(label: str, rates: tuple[float, float]) -> None:
+        rows.append((label, *rates))
+        print(f"{label:<58} {rates[0]:8,.0f} {rates[1]:10,.0f}", flush=True)
+
+    measured = 1800 * args.rollouts
+    report("env only, one GraspGymEnv, random actions", env_only_rate(args.env_steps))
+    for n in args.ppo_envs:
+        report(f"VecEnv stack only, DummyVecEnv x{n}, random actions", vec_env_rate(n, args.env_steps))
+    for n in args.ppo_envs:
+        report(f"PPO training, DummyVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n}, 1800, measured))
+    if args.ppo_envs and not args.no_clip_row:
+        n = args.ppo_envs[0]
+        report(f"PPO training, DummyVecEnv x{n}, clipped Gaussian", training_rate({"n_envs": n, "policy": {"squash": False}}, 1800, measured))
+    for n in args.subproc_envs:
+        report(f"PPO training, SubprocVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n, "vec_env": "subproc"}, 1800, measured))
+    for n in args.sac_envs:
+        sac = {"algo": "sac", "n_envs": n, "sac": {"learning_starts": 1000}}
+        report(f"SAC training, DummyVecEnv x{n}, 1 update per env step", training_rate(sac, 1000, args.sac_steps))
+    if args.profile:
+        profile_ppo(args.ppo_envs[0] if args.ppo_envs else 8, measured)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump([{"row": label, "steps_per_s": round(w, 1), "steps_per_cpu_s": round(c, 1)} for label, w, c in rows], fh, indent=2)
+    return 0
+
+
+if __name__ == "__main__":  # SubprocVecEnv's forkserver workers re-import this module
+    raise SystemExit(main())

@@ -1,0 +1,589 @@
+"""Train one curriculum stage with stable-baselines3, and load what it wrote.
+
+A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
+
+    stage.yaml                     the resolved stage config (env, env_options, algo, ...)
+    progress.csv                   learning curve, one row per ``log_every`` steps
+    tensorboard/                   SB3's logger in tensorboard format, plus our grasp/* scalars
+    checkpoints/step_<N>/          model.zip, vecnormalize.pkl, checkpoint.json (+ replay_buffer.pkl, SAC)
+    final/                         the same, at the end of the stage
+    eval.json                      deterministic evaluation after the stage
+    DONE                           written last
+
+Checkpoint folders are written under a temporary name in the same folder and renamed into
+place with ``os.replace``, so a checkpoint is either complete or absent; single files are written
+to a temporary file beside them and renamed the same way. The order of events in
+:func:`run_stage`: build envs, build or load the model, learn with the callbacks, save ``final/``,
+evaluate, write ``DONE``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import pickle
+import shutil
+import time
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+import yaml
+from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.distributions import SquashedDiagGaussianDistribution
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.policies import ActorCriticPolicy
+from stable_baselines3.common.preprocessing import get_action_dim
+from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+from torch import nn
+from tqdm import tqdm
+
+from rs_panda_grasp.config import Stage, stage_yaml
+from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.rewards import TERM_NAMES
+
+ALGORITHMS: dict[str, type[BaseAlgorithm]] = {"ppo": PPO, "sac": SAC}
+ACTIVATIONS: dict[str, type[nn.Module]] = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
+CSV_COLUMNS = (
+    "timesteps",
+    "wall_seconds",
+    "episodes",
+    "mean_return",
+    "success_rate",
+    "mean_success_steps",
+    "mean_length",
+    *(f"term_{name}" for name in TERM_NAMES),
+)
+
+
+class CheckpointError(Exception):
+    """A path that does not hold a complete checkpoint (message says what is missing)."""
+
+
+# ---------------------------------------------------------------------------- atomic writes
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path``, then rename it over ``path``."""
+    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def atomic_dir(path: Path, fill: Callable[[Path], None]) -> None:
+    """Let ``fill`` write a folder under a temporary name, then rename it to ``path`` (must not exist)."""
+    if path.exists():
+        raise FileExistsError(f"{path} exists; finished output is never overwritten")
+    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    fill(tmp)
+    os.replace(tmp, path)
+
+
+# ---------------------------------------------------------------------------- the squashed policy
+
+
+class TanhGaussianActorCriticPolicy(ActorCriticPolicy):
+    """SB3's actor-critic with the paper's tanh-squashed Gaussian instead of a clipped one.
+
+    SB3 allows ``squash_output`` for PPO only with gSDE; this swaps in SB3's own
+    ``SquashedDiagGaussianDistribution`` (SAC's) before the networks are built. Log-probabilities of
+    stored actions are recomputed through atanh, both when sampling and when updating, so the PPO
+    ratio starts at exactly 1; the entropy bonus uses SB3's -log_prob estimate (no closed form).
+    """
+
+    def _build(self, lr_schedule: Callable[[float], float]) -> None:
+        self.action_dist = SquashedDiagGaussianDistribution(get_action_dim(self.action_space))
+        self._squash_output = True  # SB3 then maps actions to bounds instead of clipping them
+        super()._build(lr_schedule)
+
+
+# ---------------------------------------------------------------------------- envs
+
+
+class EpisodeStats(gym.Wrapper):
+    """Sums reward, success and every reward term over an episode; reports them once, at its end.
+
+    The per-step work is a handful of additions in the env's own process. The info it passes on is
+    empty except at an episode's end, where it holds ``episode_stats`` (our learning curve) and
+    ``episode`` (return, length, time: SB3's ep_rew_mean, as from Monitor). That is deliberate:
+    SB3's DummyVecEnv deep-copies every info dict at every step, and the env's full per-step info
+    (terms, contacts, an array of joint flags, ...) made that copy ~15% of training time. Nothing in
+    training reads per-step info; code that wants it steps :class:`GraspGymEnv` directly.
+    """
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self._t0 = time.perf_counter()
+        self._clear()
+
+    def _clear(self) -> None:
+        self._return = 0.0
+        self._length = 0
+        self._success_steps = 0
+        self._terms: dict[str, float] = dict.fromkeys(TERM_NAMES, 0.0)
+
+    def reset(self, **kwargs: Any):
+        self._clear()
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self._return += reward
+        self._length += 1
+        self._success_steps += info["success"]
+        terms = self._terms
+        for name, value in info["terms"].items():
+            terms[name] = terms.get(name, 0.0) + value
+        if not (terminated or truncated):
+            return obs, reward, terminated, truncated, {}
+        episode_stats = {
+            "return": self._return,
+            "length": self._length,
+            "success": self._success_steps > 0,
+            "success_steps": self._success_steps,
+            "terms": dict(terms),
+        }
+        episode = {"r": self._return, "l": self._length, "t": time.perf_counter() - self._t0}
+        return obs, reward, terminated, truncated, {"episode": episode, "episode_stats": episode_stats}
+
+
+def make_env(task: str, options: Mapping[str, Any]) -> gym.Env:
+    """One task env with episode statistics (no gymnasium checker wrappers: they cost ~15% per step)."""
+    return EpisodeStats(GraspGymEnv(task=task, **options))
+
+
+def make_vec_env(stage: Stage) -> VecEnv:
+    """The stage's ``n_envs`` copies of its env, in one process (dummy) or one worker each (subproc)."""
+    cfg = stage.config
+    factories = [partial(make_env, cfg["env"], cfg["env_options"]) for _ in range(cfg["n_envs"])]
+    if cfg["vec_env"] == "subproc":
+        return SubprocVecEnv(factories)
+    return DummyVecEnv(factories)
+
+
+def configure_normalizer(vecnorm: VecNormalize, stage: Stage) -> VecNormalize:
+    """Apply the stage's normalisation settings to a (new or loaded) VecNormalize."""
+    norm = stage.config["normalize"]
+    vecnorm.norm_obs = norm["obs"]
+    vecnorm.norm_reward = norm["reward"]
+    vecnorm.clip_obs = norm["clip_obs"]
+    vecnorm.clip_reward = norm["clip_reward"]
+    vecnorm.gamma = stage.algo_params["gamma"]
+    vecnorm.training = True
+    return vecnorm
+
+
+# ---------------------------------------------------------------------------- models
+
+
+def algo_kwargs(stage: Stage) -> dict[str, Any]:
+    """SB3 constructor arguments of the stage (hyperparameters, networks, seed, device)."""
+    cfg, params, pol = stage.config, stage.algo_params, stage.config["policy"]
+    activation = ACTIVATIONS[pol["activation"]]
+    common = {"seed": cfg["seed"], "device": cfg["device"], "verbose": 0}
+    if stage.algo == "ppo":
+        kwargs = {k: v for k, v in params.items() if k not in ("rollout_steps", "n_steps")}
+        policy_kwargs = {
+            "net_arch": {"pi": list(pol["pi"]), "vf": list(pol["vf"])},
+            "activation_fn": activation,
+            "log_std_init": pol["log_std_init"],
+            "ortho_init": pol["ortho_init"],
+        }
+        policy = TanhGaussianActorCriticPolicy if pol["squash"] else "MlpPolicy"
+        return {"policy": policy, "n_steps": stage.n_steps(), "policy_kwargs": policy_kwargs, **kwargs, **common}
+    policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
+    return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, **params, **common}
+
+
+def load_weights(model: BaseAlgorithm, model_zip: Path) -> None:
+    """Copy every network, optimizer state and learned variable (SAC's entropy coefficient) from a checkpoint."""
+    _, params, variables = load_from_zip_file(model_zip, device=model.device)
+    model.set_parameters(params, exact_match=True, device=model.device)
+    for name, value in (variables or {}).items():
+        recursive_setattr(model, f"{name}.data", value.data)
+
+
+def build_model(stage: Stage, venv: VecEnv, start: Checkpoint | None = None) -> tuple[BaseAlgorithm, VecNormalize]:
+    """A new model for the stage: from scratch, or warm-started from ``start``'s weights and statistics.
+
+    Hyperparameters always come from this stage; only the learned state (policy and value or
+    Q networks, optimizer moments, entropy coefficient, VecNormalize statistics) is carried over,
+    so a fine-tuning stage can change the reward, the scene or the learning rate.
+    """
+    if start is None:
+        norm = stage.config["normalize"]
+        vecnorm = VecNormalize(venv, norm_obs=norm["obs"], norm_reward=norm["reward"], gamma=stage.algo_params["gamma"])
+    else:
+        vecnorm = VecNormalize.load(str(start.vecnormalize_path), venv)
+    configure_normalizer(vecnorm, stage)
+    with warnings.catch_warnings():
+        # 1,800 steps in batches of 512 leave a truncated 4th minibatch of 264, as documented in config.py.
+        warnings.filterwarnings("ignore", message="You have specified a mini-batch size")
+        model = ALGORITHMS[stage.algo](env=vecnorm, **algo_kwargs(stage))
+    if start is not None:
+        load_weights(model, start.model_path)
+    return model, vecnorm
+
+
+def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgorithm, VecNormalize]:
+    """The stage's own latest checkpoint, as saved: weights, hyperparameters, num_timesteps, statistics."""
+    vecnorm = configure_normalizer(VecNormalize.load(str(ckpt.vecnormalize_path), venv), stage)
+    model = ALGORITHMS[stage.algo].load(str(ckpt.model_path), env=vecnorm, device=stage.config["device"])
+    buffer = ckpt.directory / "replay_buffer.pkl"
+    if stage.algo == "sac" and buffer.is_file():
+        model.load_replay_buffer(str(buffer))
+    return model, vecnorm
+
+
+# ---------------------------------------------------------------------------- checkpoints
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """A complete checkpoint folder and the stage config that produced it."""
+
+    directory: Path
+    model_path: Path
+    vecnormalize_path: Path | None
+    stage_config: dict[str, Any]
+    num_timesteps: int | None
+    wall_seconds: float
+
+
+def _stage_dir_of(directory: Path) -> Path:
+    if directory.name == "final":
+        return directory.parent
+    if directory.name.startswith("step_") and directory.parent.name == "checkpoints":
+        return directory.parent.parent
+    return directory
+
+
+def latest_checkpoint(stage_dir: Path) -> Path | None:
+    """The complete ``checkpoints/step_N`` with the largest N (temporary folders never count)."""
+    steps = [p for p in (stage_dir / "checkpoints").glob("step_*") if p.name[5:].isdigit() and (p / "model.zip").is_file()]
+    return max(steps, key=lambda p: int(p.name[5:]), default=None)
+
+
+def resolve_checkpoint(path: str | Path) -> Checkpoint:
+    """Find the checkpoint meant by a stage folder (its final/ or else its latest step), a
+    ``final/`` or ``step_N/`` folder, or a ``model.zip`` path."""
+    path = Path(path)
+    if path.is_file():
+        if path.suffix != ".zip":
+            raise CheckpointError(f"{path} is not a model.zip")
+        directory = path.parent
+        model_path = path
+    elif path.is_dir():
+        directory = path
+        if (path / "stage.yaml").is_file() and not (path / "model.zip").exists():
+            if (path / "final" / "model.zip").is_file():
+                directory = path / "final"
+            else:
+                directory = latest_checkpoint(path) or path
+        model_path = directory / "model.zip"
+        if not model_path.is_file():
+            raise CheckpointError(f"{path}: no model.zip (looked for {model_path})")
+    else:
+        raise CheckpointError(f"{path}: no such file or folder")
+    stage_file = _stage_dir_of(directory) / "stage.yaml"
+    if not stage_file.is_file():
+        raise CheckpointError(f"{path}: no stage.yaml (looked for {stage_file}); cannot tell the algorithm or env")
+    stage_config = yaml.safe_load(stage_file.read_text())
+    vecnormalize = directory / "vecnormalize.pkl"
+    meta_file = directory / "checkpoint.json"
+    meta = json.loads(meta_file.read_text()) if meta_file.is_file() else {}
+    return Checkpoint(
+        directory=directory,
+        model_path=model_path,
+        vecnormalize_path=vecnormalize if vecnormalize.is_file() else None,
+        stage_config=stage_config,
+        num_timesteps=meta.get("num_timesteps"),
+        wall_seconds=float(meta.get("wall_seconds", 0.0)),
+    )
+
+
+def load_policy(path: str | Path, device: str = "cpu") -> tuple[BaseAlgorithm, VecNormalize | None, dict[str, Any]]:
+    """Load a trained model for evaluation or video: (model, normalisation stats or None, stage config).
+
+    ``path`` is a stage folder (its ``final/``, else its latest checkpoint), a ``final/`` or
+    ``checkpoints/step_N/`` folder, or a ``model.zip``. The VecNormalize comes unpickled without
+    an env, frozen (``training=False``); use ``vecnorm.normalize_obs(obs)`` on raw 46-dim states
+    before ``model.predict``, or ``vecnorm.set_venv(venv)`` to wrap a VecEnv.
+    """
+    ckpt = resolve_checkpoint(path)
+    algo = ckpt.stage_config.get("algo")
+    if algo not in ALGORITHMS:
+        raise CheckpointError(f"{path}: stage.yaml names unknown algo {algo!r}")
+    model = ALGORITHMS[algo].load(str(ckpt.model_path), device=device)
+    vecnorm = None
+    if ckpt.vecnormalize_path is not None:
+        with open(ckpt.vecnormalize_path, "rb") as fh:
+            vecnorm = pickle.load(fh)
+        vecnorm.training = False
+    return model, vecnorm, ckpt.stage_config
+
+
+def save_checkpoint(model: BaseAlgorithm, vecnorm: VecNormalize, directory: Path, wall_seconds: float, replay_buffer: bool) -> None:
+    """Write model, statistics and metadata (and SAC's replay buffer) as one atomic folder."""
+
+    def fill(tmp: Path) -> None:
+        model.save(tmp / "model.zip")
+        vecnorm.save(str(tmp / "vecnormalize.pkl"))
+        if replay_buffer:
+            model.save_replay_buffer(tmp / "replay_buffer.pkl")
+        meta = {"num_timesteps": int(model.num_timesteps), "wall_seconds": round(wall_seconds, 3)}
+        (tmp / "checkpoint.json").write_text(json.dumps(meta) + "\n")
+
+    atomic_dir(directory, fill)
+
+
+# ---------------------------------------------------------------------------- callbacks
+
+
+class LearningCurve(BaseCallback):
+    """Aggregates finished episodes into progress.csv rows and tensorboard scalars every ``log_every`` steps."""
+
+    def __init__(self, csv_path: Path, log_every: int, wall_offset: float) -> None:
+        super().__init__()
+        self.csv_path = csv_path
+        self.log_every = log_every
+        self.wall_offset = wall_offset
+        self.latest: dict[str, float] = {}
+        self._episodes: list[dict[str, Any]] = []
+        self._next_row = 0
+
+    @property
+    def wall_seconds(self) -> float:
+        return self.wall_offset + time.perf_counter() - self._t0
+
+    def _on_training_start(self) -> None:
+        self._t0 = time.perf_counter()
+        self._next_row = self.num_timesteps + self.log_every
+        if not self.csv_path.exists():
+            with open(self.csv_path, "w", newline="") as fh:
+                csv.writer(fh).writerow(CSV_COLUMNS)
+
+    def _on_step(self) -> bool:
+        dones = self.locals["dones"]
+        if dones.any():
+            infos = self.locals["infos"]
+            self._episodes.extend(infos[i]["episode_stats"] for i in np.flatnonzero(dones))
+        if self.num_timesteps >= self._next_row and self._episodes:
+            self._write_row()
+        return True
+
+    def _write_row(self) -> None:
+        eps, n = self._episodes, len(self._episodes)
+        row = {
+            "timesteps": self.num_timesteps,
+            "wall_seconds": round(self.wall_seconds, 2),
+            "episodes": n,
+            "mean_return": sum(e["return"] for e in eps) / n,
+            "success_rate": sum(e["success"] for e in eps) / n,
+            "mean_success_steps": sum(e["success_steps"] for e in eps) / n,
+            "mean_length": sum(e["length"] for e in eps) / n,
+        }
+        for name in TERM_NAMES:
+            row[f"term_{name}"] = sum(e["terms"].get(name, 0.0) for e in eps) / n
+        with open(self.csv_path, "a", newline="") as fh:
+            csv.writer(fh).writerow([row[c] if isinstance(row[c], int) else f"{row[c]:.6g}" for c in CSV_COLUMNS])
+        for key in CSV_COLUMNS[2:]:
+            self.logger.record(f"grasp/{key}", row[key])
+        self.latest = row
+        self._episodes = []
+        self._next_row = (self.num_timesteps // self.log_every + 1) * self.log_every
+
+
+class Checkpointer(BaseCallback):
+    """Saves ``checkpoints/step_<N>`` every ``every`` steps, at the start of a rollout (after the last update).
+
+    Saving between rollouts keeps the weights and num_timesteps consistent: a resumed run repeats
+    no update and skips none. SAC's replay buffer (large) is kept with the latest checkpoint only.
+    """
+
+    def __init__(self, stage_dir: Path, every: int, vecnorm: VecNormalize, curve: LearningCurve, replay_buffer: bool) -> None:
+        super().__init__()
+        self.folder = stage_dir / "checkpoints"
+        self.every = every
+        self.vecnorm = vecnorm
+        self.curve = curve
+        self.replay_buffer = replay_buffer
+        self._next = 0
+
+    def _on_training_start(self) -> None:
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self._next = (self.num_timesteps // self.every + 1) * self.every
+
+    def _on_rollout_start(self) -> None:
+        if self.num_timesteps >= self._next:
+            self.save()
+            self._next = (self.num_timesteps // self.every + 1) * self.every
+
+    def _on_step(self) -> bool:
+        return True
+
+    def save(self) -> None:
+        target = self.folder / f"step_{self.num_timesteps}"
+        if target.exists():
+            return
+        save_checkpoint(self.model, self.vecnorm, target, self.curve.wall_seconds, self.replay_buffer)
+        if self.replay_buffer:
+            for old in self.folder.glob("step_*/replay_buffer.pkl"):
+                if old.parent != target:
+                    old.unlink()
+
+
+class ProgressBar(BaseCallback):
+    """A tqdm bar over the stage's timesteps, with the latest success rate and mean return."""
+
+    def __init__(self, total: int, desc: str, curve: LearningCurve) -> None:
+        super().__init__()
+        self.total = total
+        self.desc = desc
+        self.curve = curve
+        self.bar: tqdm | None = None
+        self._shown = 0
+        self._row: dict[str, float] = {}
+
+    def _on_training_start(self) -> None:
+        self._shown = self.num_timesteps
+        self.bar = tqdm(total=self.total, initial=self._shown, desc=self.desc, unit="step", unit_scale=True, dynamic_ncols=True)
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps - self._shown >= 500:
+            if self.curve.latest and self.curve.latest is not self._row:
+                self._row = self.curve.latest
+                self.bar.set_postfix(success=f"{self._row['success_rate']:.0%}", ret=f"{self._row['mean_return']:.0f}", refresh=False)
+            self.bar.update(self.num_timesteps - self._shown)
+            self._shown = self.num_timesteps
+        return True
+
+    def _on_training_end(self) -> None:
+        if self.bar is not None:
+            self.bar.update(self.num_timesteps - self._shown)
+            self.bar.close()
+
+
+# ---------------------------------------------------------------------------- evaluation
+
+
+def evaluate(model: BaseAlgorithm, vecnorm: VecNormalize | None, stage_config: Mapping[str, Any], episodes: int, seed: int) -> dict[str, Any]:
+    """Deterministic episodes on a fresh env of the stage: success rate (any success step) and returns."""
+    env = make_env(stage_config["env"], stage_config["env_options"])
+    results = []
+    try:
+        for episode in range(episodes):
+            obs, _ = env.reset(seed=seed + episode)
+            while True:
+                policy_obs = vecnorm.normalize_obs(obs) if vecnorm is not None else obs
+                action, _ = model.predict(policy_obs, deterministic=True)
+                obs, _, terminated, truncated, info = env.step(action)
+                if terminated or truncated:
+                    stats = info["episode_stats"]
+                    results.append({k: stats[k] for k in ("return", "length", "success", "success_steps")})
+                    break
+    finally:
+        env.close()
+    n = max(len(results), 1)
+    return {
+        "episodes": len(results),
+        "success_rate": sum(r["success"] for r in results) / n,
+        "mean_return": sum(r["return"] for r in results) / n,
+        "mean_success_steps": sum(r["success_steps"] for r in results) / n,
+        "per_episode": results,
+    }
+
+
+# ---------------------------------------------------------------------------- one stage
+
+
+def planned_timesteps(stage: Stage) -> int:
+    """Where the stage will stop: PPO learns in whole rollouts, so it rounds up to one."""
+    if stage.algo != "ppo":
+        return stage.config["timesteps"]
+    rollout = stage.n_steps() * stage.config["n_envs"]
+    return -(-stage.config["timesteps"] // rollout) * rollout
+
+
+def trim_csv(csv_path: Path, max_timesteps: int) -> None:
+    """Drop learning-curve rows written after the checkpoint being resumed (and any torn last line)."""
+    if not csv_path.is_file():
+        return
+    kept = [CSV_COLUMNS]
+    with open(csv_path, newline="") as fh:
+        for row in list(csv.reader(fh))[1:]:
+            if len(row) == len(CSV_COLUMNS) and row[0].isdigit() and int(row[0]) <= max_timesteps:
+                kept.append(row)
+    buf = io.StringIO()
+    csv.writer(buf).writerows(kept)
+    atomic_write_text(csv_path, buf.getvalue())
+
+
+def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool = True, log: Callable[[str], None] = print) -> dict[str, Any]:
+    """Train the stage to its timesteps (resuming from its latest checkpoint if any), save, evaluate, mark DONE."""
+    cfg = stage.config
+    th.set_num_threads(cfg["torch_threads"])
+    stage_dir.mkdir(parents=True, exist_ok=True)
+    for leftover in [*stage_dir.glob(".tmp-*"), *(stage_dir / "checkpoints").glob(".tmp-*")]:
+        shutil.rmtree(leftover) if leftover.is_dir() else leftover.unlink()
+    if not (stage_dir / "stage.yaml").exists():
+        atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
+    final = stage_dir / "final"
+    if not (final / "model.zip").is_file():
+        train_until_final(stage, stage_dir, start, progress, log)
+    model, vecnorm, _ = load_policy(final, device=cfg["device"])
+    result = evaluate(model, vecnorm, cfg, cfg["eval_episodes"], seed=cfg["seed"] + 10_000)
+    result["num_timesteps"] = int(model.num_timesteps)
+    atomic_write_text(stage_dir / "eval.json", json.dumps(result, indent=2) + "\n")
+    atomic_write_text(stage_dir / "DONE", time.strftime("%Y-%m-%dT%H:%M:%S") + "\n")
+    return result
+
+
+def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> None:
+    """The learning part of :func:`run_stage`: resume or start, learn, write ``final/``."""
+    cfg = stage.config
+    venv = make_vec_env(stage)
+    try:
+        resume = latest_checkpoint(stage_dir)
+        if resume is not None:
+            ckpt = resolve_checkpoint(resume)
+            model, vecnorm = resume_model(stage, venv, ckpt)
+            trim_csv(stage_dir / "progress.csv", model.num_timesteps)
+            log(f"  resuming from {resume.relative_to(stage_dir)} ({model.num_timesteps:,} of {cfg['timesteps']:,} steps)")
+            wall_offset = ckpt.wall_seconds
+        else:
+            (stage_dir / "progress.csv").unlink(missing_ok=True)  # rows of a run killed before its first checkpoint
+            ckpt = resolve_checkpoint(start) if start is not None else None
+            model, vecnorm = build_model(stage, venv, ckpt)
+            log(f"  starting from {ckpt.directory if ckpt else 'scratch'}")
+            wall_offset = 0.0
+        model.set_logger(configure(str(stage_dir / "tensorboard"), ["tensorboard"]))
+        curve = LearningCurve(stage_dir / "progress.csv", cfg["log_every"], wall_offset)
+        keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]
+        checkpointer = Checkpointer(stage_dir, cfg["checkpoint_every"], vecnorm, curve, keep_buffer)
+        callbacks: list[BaseCallback] = [curve, checkpointer]
+        if progress:
+            callbacks.append(ProgressBar(planned_timesteps(stage), stage.name, curve))
+        remaining = cfg["timesteps"] - model.num_timesteps
+        if remaining > 0:
+            try:
+                model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, log_interval=1)
+            except KeyboardInterrupt:
+                checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
+                raise
+        save_checkpoint(model, vecnorm, stage_dir / "final", curve.wall_seconds if remaining > 0 else wall_offset, keep_buffer)
+    finally:
+        venv.close()

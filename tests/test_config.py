@@ -1,0 +1,164 @@
+"""Curriculum config: schema, defaults, and every kind of bad config rejected before training."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from rs_panda_grasp.config import PPO_DEFAULTS, ConfigError, load_config, shipped_configs
+from rs_panda_grasp.curriculum import main
+from rs_panda_grasp.rewards import BASELINE_WEIGHTS
+
+REPO = Path(__file__).resolve().parent.parent
+GOOD = {
+    "run": "t",
+    "defaults": {"env_options": {"horizon": 50}, "n_envs": 2, "ppo": {"rollout_steps": 100, "batch_size": 50}},
+    "stages": [
+        {"name": "a", "timesteps": 200},
+        {"name": "b", "start_from": "a", "timesteps": 100, "env_options": {"reward": {"joint_limits": 1.0}}},
+    ],
+}
+
+
+def write(tmp_path: Path, config: dict | str, name: str = "c.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(config if isinstance(config, str) else yaml.safe_dump(config))
+    return path
+
+
+def with_stage(**changes) -> dict:
+    """GOOD with stage 1 changed (None deletes a key)."""
+    config = yaml.safe_load(yaml.safe_dump(GOOD))
+    for key, value in changes.items():
+        if value is None:
+            config["stages"][1].pop(key, None)
+        else:
+            config["stages"][1][key] = value
+    return config
+
+
+def test_defaults_are_table4_and_merge_per_key(tmp_path):
+    cur = load_config(write(tmp_path, GOOD))
+    a, b = cur.stages
+    assert cur.run == "t" and [s.name for s in cur.stages] == ["a", "b"]
+    # The reward mapping starts from the baseline; stage b adds the penalty without losing any term.
+    assert a.config["env_options"]["reward"] == BASELINE_WEIGHTS
+    assert b.config["env_options"]["reward"] == {**BASELINE_WEIGHTS, "joint_limits": 1.0}
+    assert b.config["env_options"]["horizon"] == 50  # from defaults, merged key by key
+    assert b.start_stage == "a" and b.start_path is None
+    ppo = a.config["ppo"]
+    assert (ppo["learning_rate"], ppo["gamma"], ppo["gae_lambda"], ppo["clip_range"]) == (3e-4, 0.99, 0.95, 0.2)
+    assert (ppo["ent_coef"], ppo["vf_coef"]) == (1e-4, 0.5)
+    assert a.config["policy"]["pi"] == [64, 64] and a.config["policy"]["vf"] == [128, 128]
+    assert a.config["sac"]["buffer_size"] == 100_000 and a.config["sac"]["target_entropy"] == -8.0
+    assert a.n_steps() == 50  # round(100 / 2 envs)
+
+
+def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
+    ppo = PPO_DEFAULTS
+    for n_envs in (8, 12, 16):
+        from rs_panda_grasp.config import make_stage
+
+        stage = make_stage({"n_envs": n_envs})
+        rollout = stage.n_steps() * n_envs
+        assert abs(rollout - 1800) <= n_envs / 2
+        assert ppo["n_epochs"] * math.ceil(rollout / ppo["batch_size"]) == 60
+
+
+@pytest.mark.parametrize(
+    "config, key, problem",
+    [
+        ({**GOOD, "stagez": []}, "stagez", "unknown key"),
+        (with_stage(timestep=5), "stages[1].timestep", "unknown key"),
+        (with_stage(ppo={"n_epoch": 3}), "stages[1].ppo.n_epoch", "unknown key"),
+        (with_stage(timesteps="100"), "stages[1].timesteps", "expected an integer"),
+        (with_stage(ppo={"learning_rate": "3e-4"}), "stages[1].ppo.learning_rate", "write it with a dot"),
+        (with_stage(policy={"pi": [64, "x"]}), "stages[1].policy.pi", "list of positive integers"),
+        (with_stage(env="PandaGraspTeapot"), "stages[1].env", "unknown env 'PandaGraspTeapot'"),
+        (with_stage(algo="a2c"), "stages[1].algo", "one of ppo, sac"),
+        (with_stage(env_options={"bogus_option": 1}), "stages[1].env_options", "bogus_option"),
+        (with_stage(env_options={"reward": {"lift_sucess": 2.0}}), "stages[1].env_options", "lift_sucess"),
+        (with_stage(start_from="b"), "stages[1].start_from", "does not come before"),
+        (with_stage(start_from="nope/checkpoint"), "stages[1].start_from", "neither an earlier stage nor an existing checkpoint"),
+        (with_stage(algo="sac"), "stages[1].start_from", "trained ppo, this stage uses sac"),
+        (with_stage(name="a"), "stages[1].name", "duplicate stage name"),
+        (with_stage(timesteps=None), "stages[1].timesteps", "missing"),
+    ],
+)
+def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, config, key, problem):
+    path = write(tmp_path, config)
+    runs = tmp_path / "runs"
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith(f"{path}: {key}: "), err
+    assert problem in err, err
+    assert not runs.exists()
+
+
+def test_missing_file_and_missing_checkpoint_dir(tmp_path, capsys):
+    runs = tmp_path / "runs"
+    assert main([str(tmp_path / "absent.yaml"), "--runs-dir", str(runs)]) == 2
+    assert capsys.readouterr().err.strip() == f"{tmp_path / 'absent.yaml'}: (file): no such config file"
+    empty = tmp_path / "empty_stage"
+    empty.mkdir()
+    (empty / "stage.yaml").write_text("algo: ppo\n")
+    assert main([str(write(tmp_path, with_stage(start_from=str(empty)))), "--runs-dir", str(runs)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "stages[1].start_from" in err and "no model.zip" in err
+    assert not runs.exists()
+
+
+def test_invalid_yaml_and_wrong_top_level_type(tmp_path):
+    with pytest.raises(ConfigError, match=r"c\.yaml: \(file\): invalid YAML"):
+        load_config(write(tmp_path, "stages: [\n"))
+    with pytest.raises(ConfigError, match=r"stages: expected a non-empty list"):
+        load_config(write(tmp_path, {"stages": {"name": "a"}}))
+
+
+def test_no_argument_prints_usage_and_every_shipped_config(capsys):
+    assert main([]) == 2
+    out = capsys.readouterr().out
+    assert out.startswith("usage: python -m rs_panda_grasp.curriculum")
+    names = [p.name for p in shipped_configs()]
+    assert {"full.yaml", "quick.yaml", "one_shot.yaml", "adapt_offset10.yaml", "adapt_offset20.yaml", "adapt_moving.yaml", "sac_base.yaml"} <= set(names)
+    for name in names:
+        assert f"configs/{name}" in out
+
+
+def test_shipped_configs_match_the_paper_schedule():
+    configs = {p.stem: load_config(p, check_envs=False, check_checkpoints=False) for p in shipped_configs()}
+    full, quick = configs["full"], configs["quick"]
+    assert [(s.name, s.config["timesteps"], s.start_stage) for s in full.stages] == [
+        ("base", 10_000_000, None),
+        ("redundancy", 500_000, "base"),
+        ("smoothing", 500_000, "redundancy"),
+        ("obstacles", 500_000, "smoothing"),
+    ]
+    penalties = [{k: v for k, v in s.config["env_options"]["reward"].items() if k not in BASELINE_WEIGHTS} for s in full.stages]
+    assert penalties == [{}, {"joint_limits": 1.0}, {"joint_limits": 1.0, "smoothness": 1.0}, {"joint_limits": 1.0, "smoothness": 1.0, "collision": 5.0}]
+    assert full.stages[-1].config["env"] == "PandaGraspObstacles"
+    # quick.yaml is full.yaml with only the run length cut: same envs, rewards, hyperparameters.
+    cut = ("timesteps", "checkpoint_every", "eval_episodes", "n_envs")
+    assert [s.name for s in quick.stages] == [s.name for s in full.stages]
+    for q, f in zip(quick.stages, full.stages):
+        assert {k: v for k, v in q.config.items() if k not in cut} == {k: v for k, v in f.config.items() if k not in cut}
+        assert q.config["timesteps"] <= 10_000
+    one = configs["one_shot"].stages
+    assert len(one) == 1 and one[0].config["timesteps"] == 11_500_000 and one[0].start_stage is None
+    assert set(penalties[-1]) <= set(one[0].config["env_options"]["reward"])
+    sac = configs["sac_base"].stages[0]
+    assert sac.algo == "sac" and sac.config["sac"]["target_entropy"] == -8.0 and sac.config["sac"]["batch_size"] == 512
+    for name, offset in (("adapt_offset10", [0.0, 0.1]), ("adapt_offset20", [0.0, 0.2])):
+        stage = configs[name].stages[0]
+        assert stage.config["env_options"]["object_offset"] == offset and str(stage.start_path) == "runs/full/base"
+    assert configs["adapt_moving"].stages[0].config["env"] == "PandaGraspMovingCube"
+
+
+def test_shipped_configs_build_their_envs():
+    """Every env and option in the shipped configs is accepted by the task constructors."""
+    for path in shipped_configs():
+        load_config(path, check_envs=True, check_checkpoints=False)

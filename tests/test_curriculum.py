@@ -1,0 +1,225 @@
+"""The curriculum runner end to end on tiny stages: outputs, warm start, skip, resume after kill -9, SAC."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch as th
+import yaml
+
+from rs_panda_grasp.config import load_config, make_stage
+from rs_panda_grasp.curriculum import main
+from rs_panda_grasp.train import CSV_COLUMNS, CheckpointError, TanhGaussianActorCriticPolicy, build_model, load_policy, make_vec_env, resolve_checkpoint
+
+TINY = {
+    "run": "tiny",
+    "defaults": {
+        "env_options": {"horizon": 50},
+        "n_envs": 2,
+        "ppo": {"rollout_steps": 100, "batch_size": 50, "n_epochs": 2},
+        "checkpoint_every": 100,
+        "log_every": 100,
+        "eval_episodes": 2,
+    },
+    "stages": [
+        {"name": "base", "timesteps": 300},
+        {"name": "penalised", "start_from": "base", "timesteps": 200, "seed": 3,
+         "env_options": {"reward": {"joint_limits": 1.0, "smoothness": 1.0}}},
+    ],
+}
+
+
+def write_config(folder: Path, config: dict) -> Path:
+    path = folder / f"{config['run']}.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tiny")
+    config = write_config(folder, TINY)
+    assert main([str(config), "--runs-dir", str(folder / "runs"), "--no-progress"]) == 0
+    return config, folder / "runs", folder / "runs" / "tiny"
+
+
+def test_stage_outputs_layout(tiny_run):
+    _, _, run = tiny_run
+    for name, steps in (("base", 300), ("penalised", 200)):
+        stage = run / name
+        for rel in ("final/model.zip", "final/vecnormalize.pkl", "stage.yaml", "progress.csv", "eval.json", "DONE"):
+            assert (stage / rel).is_file(), rel
+        assert (stage / "checkpoints" / "step_100" / "model.zip").is_file()
+        assert (stage / "checkpoints" / "step_100" / "vecnormalize.pkl").is_file()
+        assert list((stage / "tensorboard").glob("events.out.tfevents.*"))
+        assert not list(stage.rglob(".tmp-*"))
+        cfg = yaml.safe_load((stage / "stage.yaml").read_text())
+        assert cfg["env"] == "PandaGraspCube" and cfg["algo"] == "ppo" and cfg["env_options"]["horizon"] == 50
+        with open(stage / "progress.csv") as fh:
+            rows = list(csv.DictReader(fh))
+        assert tuple(rows[0]) == CSV_COLUMNS
+        assert [int(r["timesteps"]) for r in rows] == list(range(100, steps + 1, 100))
+        assert all(float(r["mean_length"]) == 50 for r in rows)  # 2 envs x 50-step episodes per 100 steps
+        assert all(0.0 <= float(r["success_rate"]) <= 1.0 for r in rows)
+        assert float(rows[0]["term_reach_distance"]) > 0  # per-episode sums of the reward terms
+        result = json.loads((stage / "eval.json").read_text())
+        assert result["episodes"] == 2 and result["num_timesteps"] == steps
+        assert len(result["per_episode"]) == 2 and all(e["length"] == 50 for e in result["per_episode"])
+        assert np.isclose(result["mean_return"], np.mean([e["return"] for e in result["per_episode"]]))
+    # The reward changes between stages: the penalties count in the second stage's returns.
+    second = yaml.safe_load((run / "penalised" / "stage.yaml").read_text())
+    assert second["env_options"]["reward"]["smoothness"] == 1.0 and second["index"] == 1
+    with open(run / "penalised" / "progress.csv") as fh:
+        row = next(csv.DictReader(fh))
+    assert float(row["term_smoothness"]) < 0
+
+
+def test_warm_start_begins_from_exactly_the_previous_weights(tiny_run):
+    config, runs, run = tiny_run
+    stage = load_config(config).stages[1]
+    prev_model, prev_norm, _ = load_policy(run / "base")
+    venv = make_vec_env(stage)
+    try:
+        model, vecnorm = build_model(stage, venv, resolve_checkpoint(run / "base" / "final"))
+        scratch, _ = build_model(stage, venv, None)
+    finally:
+        venv.close()
+    before, now = prev_model.policy.state_dict(), model.policy.state_dict()
+    assert set(before) == set(now) and any(k.startswith("mlp_extractor.value_net") for k in now)
+    for key in before:
+        assert th.equal(before[key], now[key]), key
+    assert any(not th.equal(before[k], v) for k, v in scratch.policy.state_dict().items())
+    assert np.array_equal(vecnorm.obs_rms.mean, prev_norm.obs_rms.mean)
+    assert np.array_equal(vecnorm.obs_rms.var, prev_norm.obs_rms.var) and vecnorm.obs_rms.count == prev_norm.obs_rms.count
+    assert model.seed == 3 and model.num_timesteps == 0  # this stage's settings and its own step count
+    # ...and the stage then trained on from there: its final weights moved away from them.
+    after, _, _ = load_policy(run / "penalised")
+    assert any(not th.equal(before[k], v) for k, v in after.policy.state_dict().items())
+
+
+def test_rerun_skips_finished_stages_and_refuses_changed_config(tiny_run, tmp_path, capsys):
+    config, runs, run = tiny_run
+    stamps = {p: p.stat().st_mtime_ns for p in run.rglob("*") if p.is_file()}
+    assert main([str(config), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert "base: PPO on PandaGraspCube, 300 steps: done, skipping" in capsys.readouterr().out
+    assert {p: p.stat().st_mtime_ns for p in run.rglob("*") if p.is_file()} == stamps
+    changed = yaml.safe_load(yaml.safe_dump(TINY))
+    changed["stages"][1]["timesteps"] = 400
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump(changed))
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"{path}: stages[1]: differs from") and "timesteps" in err
+    assert {p: p.stat().st_mtime_ns for p in run.rglob("*") if p.is_file()} == stamps
+
+
+def test_load_policy_accepts_every_checkpoint_form(tiny_run):
+    _, _, run = tiny_run
+    stage = run / "base"
+    forms = [stage, stage / "final", stage / "final" / "model.zip", stage / "checkpoints" / "step_200"]
+    for form in forms:
+        model, vecnorm, cfg = load_policy(form)
+        assert cfg["name"] == "base" and vecnorm is not None and not vecnorm.training
+        action, _ = model.predict(vecnorm.normalize_obs(np.zeros(46)), deterministic=True)
+        assert action.shape == (8,) and np.all(np.abs(action) <= 1)
+    assert load_policy(stage / "checkpoints" / "step_200")[0].num_timesteps == 200
+    with pytest.raises(CheckpointError, match="no such file or folder"):
+        load_policy(stage / "final_missing")
+    with pytest.raises(CheckpointError, match="no model.zip"):
+        load_policy(stage / "tensorboard")
+
+
+def test_tanh_squashed_policy_bounds_and_consistent_log_prob():
+    stage = make_stage({"n_envs": 2, "env_options": {"horizon": 50}, "ppo": {"rollout_steps": 100, "batch_size": 50}})
+    venv = make_vec_env(stage)
+    try:
+        model, _ = build_model(stage, venv)
+    finally:
+        venv.close()
+    assert isinstance(model.policy, TanhGaussianActorCriticPolicy) and model.policy.squash_output
+    obs = th.randn(256, 46)
+    with th.no_grad():
+        actions, _, log_prob = model.policy(obs)
+        _, log_prob_again, entropy = model.policy.evaluate_actions(obs, actions)
+    assert th.all(actions.abs() < 1) and actions.abs().max() > 0.5  # squashed, not clipped
+    assert entropy is None  # PPO then uses SB3's -log_prob estimate
+    assert th.allclose(log_prob, log_prob_again, atol=1e-4)  # the PPO ratio starts at 1
+
+
+def _wait_for(predicate, timeout: float, proc: subprocess.Popen) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.02)
+
+
+def test_kill_9_then_rerun_resumes_from_latest_checkpoint(tmp_path):
+    config = {
+        **TINY,
+        "run": "killed",
+        "stages": [{"name": "first", "timesteps": 100}, {"name": "long", "start_from": "first", "timesteps": 6000}],
+    }
+    path = write_config(tmp_path, config)
+    runs = tmp_path / "runs"
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    stage = runs / "killed" / "long"
+    try:
+        _wait_for(lambda: (stage / "checkpoints" / "step_200").is_dir(), 120, proc)
+        os.kill(proc.pid, signal.SIGKILL)
+    finally:
+        proc.wait()
+    assert not (stage / "DONE").exists() and not (stage / "final").exists()
+    first_stamp = (runs / "killed" / "first" / "final" / "model.zip").stat().st_mtime_ns
+    steps = sorted(int(p.name[5:]) for p in (stage / "checkpoints").glob("step_*"))
+    latest = stage / "checkpoints" / f"step_{steps[-1]}"
+    kept = {p.name: p.read_bytes() for p in latest.iterdir()}
+
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "first: PPO on PandaGraspCube, 100 steps: done, skipping" in done.stdout
+    assert f"resuming from checkpoints/step_{steps[-1]} ({steps[-1]:,} of 6,000 steps)" in done.stdout
+    assert (stage / "DONE").is_file()
+    assert (runs / "killed" / "first" / "final" / "model.zip").stat().st_mtime_ns == first_stamp
+    assert {p.name: p.read_bytes() for p in latest.iterdir()} == kept  # never overwritten
+    model, _, _ = load_policy(stage)
+    assert model.num_timesteps == 6000
+    with open(stage / "progress.csv") as fh:
+        timesteps = [int(r["timesteps"]) for r in csv.DictReader(fh)]
+    assert timesteps == list(range(100, 6001, 100))  # rows after the checkpoint were trimmed, none repeated
+    assert not list(stage.rglob(".tmp-*"))
+
+
+def test_sac_stage_keeps_replay_buffer_with_latest_checkpoint_only(tmp_path):
+    config = {
+        "run": "sac",
+        "defaults": {"algo": "sac", "env_options": {"horizon": 50}, "n_envs": 2, "checkpoint_every": 100,
+                     "log_every": 100, "eval_episodes": 1, "sac": {"learning_starts": 100, "batch_size": 64, "buffer_size": 1000}},
+        "stages": [{"name": "base", "timesteps": 300}, {"name": "tuned", "start_from": "base", "timesteps": 100}],
+    }
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    stage = runs / "sac" / "base"
+    buffers = sorted(p.parent.name for p in (stage / "checkpoints").glob("step_*/replay_buffer.pkl"))
+    assert buffers == ["step_200"] and len(list((stage / "checkpoints").glob("step_*"))) == 2
+    base, _, _ = load_policy(stage)
+    tuned = load_config(tmp_path / "sac.yaml").stages[1]
+    venv = make_vec_env(tuned)
+    try:
+        tuned_start, _ = build_model(tuned, venv, resolve_checkpoint(stage))
+    finally:
+        venv.close()
+    assert th.equal(base.log_ent_coef, tuned_start.log_ent_coef)  # the learned entropy coefficient is carried too
+    for key, value in base.policy.state_dict().items():
+        assert th.equal(value, tuned_start.policy.state_dict()[key]), key
+    assert json.loads((runs / "sac" / "tuned" / "eval.json").read_text())["episodes"] == 1
