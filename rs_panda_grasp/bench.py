@@ -1,9 +1,12 @@
 """Environment throughput, measured in one run against the physics bound and stock robosuite.
 
-    python -m rs_panda_grasp.bench [--steps 6000] [--tasks PandaGraspCube ...] [--json out.json]
+    python -m rs_panda_grasp.bench [--steps 6000] [--repeats 3] [--tasks PandaGraspCube ...] [--json out.json]
 
 Rows (all one process, random actions in [-1, 1], episodes of 600 steps with resets):
-* each task's lean learning path (``step_vector``, what the gymnasium env and training use);
+* each task's lean learning path (``step_vector``, what the gymnasium env and training use),
+  measured in ``--repeats`` interleaved rounds over all tasks, best round reported: on a shared
+  machine, load from other processes only ever slows a round down, so the best round is the
+  fairest comparison between tasks; each task is checked against 80% of the nominal cube's rate;
 * the nominal cube through robosuite's ``env.step`` (observation dicts via observables);
 * the nominal cube through robosuite's generic ``Robot.control`` path (``lean_step=False``);
 * raw ``mujoco.mj_step`` on our compiled model, 2 per env step, no Python work (the bound);
@@ -20,6 +23,9 @@ from collections.abc import Callable
 
 import mujoco
 import numpy as np
+
+#: Every task must run at least this fraction of the nominal cube's rate (issue 3, section 7).
+FLOOR = 0.8
 
 
 def _rate(step: Callable[[], None], reset: Callable[[], None], steps: int, horizon: int = 600) -> float:
@@ -38,7 +44,8 @@ def _rate(step: Callable[[], None], reset: Callable[[], None], steps: int, horiz
     return steps / (time.perf_counter() - t0)
 
 
-def bench_task(name: str, steps: int, mode: str = "vector", seed: int = 0) -> float:
+def task_meter(name: str, mode: str = "vector", seed: int = 0) -> Callable[[int], float]:
+    """Build a task once; the returned function measures its rate over a number of steps."""
     import robosuite
 
     import rs_panda_grasp  # noqa: F401
@@ -56,7 +63,11 @@ def bench_task(name: str, steps: int, mode: str = "vector", seed: int = 0) -> fl
         env.step(actions[i[0] % 1024])
         i[0] += 1
 
-    return _rate(step_vector if mode == "vector" else step_dict, env.reset, steps)
+    return lambda steps: _rate(step_vector if mode == "vector" else step_dict, env.reset, steps)
+
+
+def bench_task(name: str, steps: int, mode: str = "vector", seed: int = 0) -> float:
+    return task_meter(name, mode, seed)(steps)
 
 
 def bench_raw_mujoco(steps: int) -> float:
@@ -99,10 +110,13 @@ def bench_stock_lift(steps: int, seed: int = 0) -> float:
     return _rate(step, env.reset, steps)
 
 
-def run(steps: int, tasks: list[str]) -> dict:
+def run(steps: int, tasks: list[str], repeats: int = 3) -> dict:
     results: dict[str, float] = {}
-    for name in tasks:
-        results[f"{name} (step_vector)"] = bench_task(name, steps, "vector")
+    meters = {name: task_meter(name, "vector") for name in tasks}
+    for _ in range(repeats):
+        for name, meter in meters.items():
+            key = f"{name} (step_vector)"
+            results[key] = max(results.get(key, 0.0), meter(steps))
     results["PandaGraspCube (robosuite env.step, obs dict)"] = bench_task("PandaGraspCube", steps, "dict")
     results["PandaGraspCube (Robot.control path)"] = bench_task("PandaGraspCube", max(steps // 3, 600), "robot_control")
     results["raw mujoco.mj_step x2"] = bench_raw_mujoco(steps)
@@ -115,10 +129,11 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.bench", description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=6000, help="env steps per measurement")
+    parser.add_argument("--repeats", type=int, default=3, help="interleaved rounds over the tasks (best kept)")
     parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
-    results = run(args.steps, args.tasks)
+    results = run(args.steps, args.tasks, args.repeats)
     nominal = results.get("PandaGraspCube (step_vector)")
     lift = results["stock Lift OSC_POSE"]
     raw = results["raw mujoco.mj_step x2"]
@@ -126,6 +141,10 @@ def main(argv: list[str] | None = None) -> int:
     for name, rate in results.items():
         rel = f"{100 * rate / nominal:9.0f}%" if nominal else ""
         print(f"{name:<52} {rate:12.0f} {rate / lift:13.2f} {100 * rate / raw:8.1f}% {rel}")
+    if nominal:
+        slow = [k for k in results if k.endswith("(step_vector)") and results[k] < FLOOR * nominal]
+        verdict = "every task" if not slow else "BELOW: " + ", ".join(slow)
+        print(f"{verdict} at >= {FLOOR:.0%} of the nominal cube's step_vector rate")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)
