@@ -118,7 +118,8 @@ class PandaGraspEnv(ManipulationEnv):
         velocity_radius: r_v counts only within this distance of the object (paper: 8 cm).
         lift_switch_distance: grip-site distance that switches to the lift phase (paper: 2.5 cm).
         lift_height: success needs the object this far above its rest height (paper: 0.1 m).
-        joint_limit_tolerance: fraction of each joint's range that counts as "near a limit" (15%).
+        joint_limit_tolerance: a joint is "near a limit" when min(q - low, high - q) is below this
+            fraction of its range high - low (paper: 15%; see ``rewards.joint_limit_proximity``).
         terminate_on_success: end the episode at the first successful step. Default False: the
             paper runs fixed 600-step episodes and reports the number of steps with success.
         kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
