@@ -54,6 +54,17 @@ def success_reward(success: bool) -> float:
     return 1.0 if success else 0.0
 
 
+def lift_height_reward(grasped: bool, height: float, lift_height: float) -> float:
+    """Dense lift shaping (ours, not the paper's): the fraction of ``lift_height`` gained while grasped.
+
+    The paper pays nothing between "both fingers touch" and "lifted 0.1 m", so a policy that
+    has found the grasp sees no gradient towards lifting it.
+    """
+    if not grasped:
+        return 0.0
+    return min(max(height / lift_height, 0.0), 1.0)
+
+
 def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tolerance: float) -> np.ndarray:
     """Per-joint flag of Eq. 5: True where min(q - low, high - q) < tolerance * (high - low).
 
@@ -95,6 +106,7 @@ TERM_PHASE: dict[str, str | None] = {
     "lift_gripper_close": LIFT,
     "lift_contact": LIFT,
     "lift_success": LIFT,
+    "lift_height": LIFT,
     "joint_limits": None,
     "smoothness": None,
     "collision": None,

@@ -120,6 +120,11 @@ class PandaGraspEnv(ManipulationEnv):
         lift_height: success needs the object this far above its rest height (paper: 0.1 m).
         joint_limit_tolerance: a joint is "near a limit" when min(q - low, high - q) is below this
             fraction of its range high - low (paper: 15%; see ``rewards.joint_limit_proximity``).
+        contact_geoms: which geoms make "a finger touches the object" (contact and success):
+            ``"pads"`` (default), the two fingertip pads, i.e. the inner faces; or ``"fingers"``,
+            any finger geom. With whole fingers a PPO probe learned to press the open fingers'
+            outsides against the cube: "both fingers touching" on 402 of 600 steps with the
+            gripper fully open and nothing lifted. Pads need the object between the fingers.
         terminate_on_success: end the episode at the first successful step. Default False: the
             paper runs fixed 600-step episodes and reports the number of steps with success.
         kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
@@ -151,6 +156,7 @@ class PandaGraspEnv(ManipulationEnv):
         lift_switch_distance: float = 0.025,
         lift_height: float = 0.1,
         joint_limit_tolerance: float = 0.15,
+        contact_geoms: str = "pads",
         terminate_on_success: bool = False,
         kv: Sequence[float] = PAPER_KV,
         max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
@@ -207,6 +213,9 @@ class PandaGraspEnv(ManipulationEnv):
         self.lift_switch_distance = float(lift_switch_distance)
         self.lift_height = float(lift_height)
         self.joint_limit_tolerance = float(joint_limit_tolerance)
+        if contact_geoms not in ("pads", "fingers"):
+            raise ValueError(f"contact_geoms must be 'pads' or 'fingers', got {contact_geoms!r}")
+        self.contact_geoms = contact_geoms
         self.terminate_on_success = bool(terminate_on_success)
         self.lean_step = bool(lean_step)
         self.initial_qpos = np.array(initial_qpos, dtype=np.float64)
@@ -304,8 +313,9 @@ class PandaGraspEnv(ManipulationEnv):
         self._joint_low = m.jnt_range[robot._ref_joint_indexes, 0].copy()
         self._joint_high = m.jnt_range[robot._ref_joint_indexes, 1].copy()
         geoms = robot.gripper["right"].important_geoms
-        self._is_left = self._geom_mask(geoms["left_finger"])
-        self._is_right = self._geom_mask(geoms["right_finger"])
+        side = "fingerpad" if self.contact_geoms == "pads" else "finger"
+        self._is_left = self._geom_mask(geoms[f"left_{side}"])
+        self._is_right = self._geom_mask(geoms[f"right_{side}"])
         self._is_object = np.zeros(m.ngeom, dtype=bool)
         self._is_object[m.geom_bodyid == self._object_body] = True
         robot_root = self.sim.model.body_name2id(robot.robot_model.root_body)
@@ -558,6 +568,7 @@ class PandaGraspEnv(ManipulationEnv):
             "lift_gripper_close": R.gripper_close_reward(grip),
             "lift_contact": R.contact_reward(left, right),
             "lift_success": R.success_reward(success),
+            "lift_height": R.lift_height_reward(left and right, height, self.lift_height),
             "joint_limits": R.joint_limit_penalty(near_limit),
             "smoothness": R.smoothness_penalty(qacc),
             "collision": R.collision_penalty(collision is not None),
