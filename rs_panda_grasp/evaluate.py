@@ -193,7 +193,8 @@ def _format(result: dict) -> str:
     lift = result["time_to_first_lift_mean_s"]
     return "\n".join(
         [
-            f"{result['checkpoint']} on {result['env']} {result['env_options'] or ''}",
+            f"{result['checkpoint']} on {result['env']} "
+            + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward"),
             f"  success            {result['successes']}/{result['episodes']} = {100 * result['success_rate']:.0f}% "
             f"(95% CI {100 * lo:.0f}-{100 * hi:.0f}%)",
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",

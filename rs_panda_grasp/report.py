@@ -131,8 +131,11 @@ def _pct(result: dict | None) -> str:
 
 
 def _sibling(root: pathlib.Path, key: str, exclude: pathlib.Path) -> Run | None:
-    for path in sorted(root.iterdir()) if root.exists() else []:
-        if path.is_dir() and key in path.name and path.resolve() != exclude.resolve():
+    """The sibling run whose name contains ``key``, preferring ``<this run>_...`` names."""
+    paths = [p for p in (root.iterdir() if root.exists() else []) if p.is_dir() and key in p.name]
+    paths.sort(key=lambda p: (not p.name.startswith(exclude.name + "_"), p.name))
+    for path in paths:
+        if path.resolve() != exclude.resolve():
             run = load_run(path)
             if run.stages:
                 return run
@@ -168,11 +171,12 @@ def _plot_curves(curves: dict[str, list[dict[str, float]]], path: pathlib.Path, 
         cx = cs if x == "steps" else cw
         if not rows or cx is None:
             continue
-        xs = [r.get(cx, math.nan) for r in rows]
+        xs = [r.get(cx, math.nan) + r.get("_offset_" + x, 0.0) for r in rows]
+        style = dict(label=label, marker="o" if len(rows) < 30 else None, ms=3)
         if cr:
-            axes[0].plot(xs, [r.get(cr, math.nan) for r in rows], label=label)
+            axes[0].plot(xs, [r.get(cr, math.nan) for r in rows], **style)
         if cu:
-            axes[1].plot(xs, [r.get(cu, math.nan) for r in rows], label=label)
+            axes[1].plot(xs, [r.get(cu, math.nan) for r in rows], **style)
         drawn = True
     for ax, title in zip(axes, ("mean episode return", "success rate")):
         ax.set_xlabel("environment steps" if x == "steps" else "wall-clock seconds")
@@ -184,6 +188,23 @@ def _plot_curves(curves: dict[str, list[dict[str, float]]], path: pathlib.Path, 
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return drawn
+
+
+def chained_curves(run: Run) -> dict[str, list[dict[str, float]]]:
+    """A curriculum's stage curves laid end to end (steps and wall-clock), as in the paper's Fig. 3."""
+    out: dict[str, list[dict[str, float]]] = {}
+    steps_offset = wall_offset = 0.0
+    for stage in run.stages:
+        rows = stage.curve()
+        cs, cw, _, _ = _curve_columns(rows)
+        for r in rows:
+            r["_offset_steps"], r["_offset_wall"] = steps_offset, wall_offset
+        out[f"{run.name}/{stage.name} ({stage.algo})"] = rows
+        if rows and cs:
+            steps_offset += max(r[cs] for r in rows)
+        if rows and cw:
+            wall_offset += max(r[cw] for r in rows)
+    return out
 
 
 def _plot_bars(values: dict[str, list[float]], path: pathlib.Path, ylabel: str) -> None:
@@ -246,23 +267,23 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     lines += ["Stages found: " + ", ".join(f"`{s.name}` ({s.algo}, {s.env}{'' if s.final else ', unfinished'})" for s in run.stages), ""]
     lines += [f"Roles: " + ", ".join(f"{k} = `{v.name}`" for k, v in roles.items()), ""]
     lines += [f"Every evaluation: {episodes} deterministic episodes, seeds 10000+, success = any step grasped with the object lifted `lift_height` (0.1 m) above rest.", ""]
+    # Every evaluation keeps the base stage's horizon and reward weights (so returns compare).
     base_opts = dict((base.config.get("env_options") or {}) if base else {})
-    base_opts.pop("reward", None)
 
     # Table 1: objects
     lines += ["## Table 1: objects at fixed positions (base policy)", "", "| object | ours | paper |", "|---|---|---|"]
     if base is None or base.final is None:
         missing.append("base policy (finished base stage)")
     for obj in OBJECTS:
-        result = _eval(base, obj, {}, episodes, workers)
+        result = _eval(base, obj, base_opts, episodes, workers)
         lines.append(f"| {obj} | {_frac(result)} | {PAPER['table1'][obj]} |")
     lines.append("")
 
     # Table 2: variations
     lines += ["## Table 2: varied positions (base policy)", "", "| variation | ours | paper |", "|---|---|---|"]
-    noise = _eval(base, "PandaGraspCube", {"joint_noise": 0.02}, episodes, workers)
-    plus = _eval(base, "PandaGraspCube", {"object_offset": [0.0, 0.08]}, episodes, workers)
-    minus = _eval(base, "PandaGraspCube", {"object_offset": [0.0, -0.08]}, episodes, workers)
+    noise = _eval(base, "PandaGraspCube", {**base_opts, "joint_noise": 0.02}, episodes, workers)
+    plus = _eval(base, "PandaGraspCube", {**base_opts, "object_offset": [0.0, 0.08]}, episodes, workers)
+    minus = _eval(base, "PandaGraspCube", {**base_opts, "object_offset": [0.0, -0.08]}, episodes, workers)
     lines.append(f"| robot joint noise 2% | {_pct(noise)} | {PAPER['table2']['robot joint noise 2%']} |")
     both = None
     if plus and minus:
@@ -281,8 +302,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
             lines.append(f"| {label} | missing | missing | missing | {' / '.join(PAPER['table3'][label])} |")
             continue
         env = adapted.env
-        opts = dict(adapted.config.get("env_options") or {})
-        opts.pop("reward", None)
+        opts = {**base_opts, **(adapted.config.get("env_options") or {})}
         before = _eval(base, env, opts, episodes, workers)
         after = _eval(adapted, env, opts, episodes, workers)
         rows = adapted.curve()
@@ -327,8 +347,8 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     # Obstacles
     lines += ["## Obstacle avoidance (Section 5.2.3)", ""]
     obst = roles.get("obstacles")
-    o_base = _eval(base, "PandaGraspObstacles", {}, episodes, workers)
-    o_tuned = _eval(obst, "PandaGraspObstacles", {}, episodes, workers)
+    o_base = _eval(base, "PandaGraspObstacles", base_opts, episodes, workers)
+    o_tuned = _eval(obst, "PandaGraspObstacles", base_opts, episodes, workers)
     if o_base and o_tuned:
         lines += ["| policy | success | episodes with collision |", "|---|---|---|",
                   f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
@@ -340,10 +360,10 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
 
     # Learning curves
     lines += ["## Learning curves (Figs. 5-6, 10-15)", ""]
-    curves = {f"{run.name}/{s.name} ({s.algo})": s.curve() for s in run.stages}
+    curves = chained_curves(run)
     sac = _sibling(root, "sac", run_dir)
     if sac:
-        curves.update({f"{sac.name}/{s.name} ({s.algo})": s.curve() for s in sac.stages})
+        curves.update(chained_curves(sac))
     else:
         missing.append(f"SAC run (*sac*) under {root} for the PPO/SAC overlay")
     if _plot_curves(curves, fig_dir / "curves_steps.png", "steps"):
@@ -357,9 +377,9 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     lines += ["## One-shot training with all penalties (Section 5.3)", ""]
     one = _sibling(root, "one_shot", run_dir)
     if one and one.stages:
-        r_one = _eval(one.stages[-1], "PandaGraspObstacles", {}, episodes, workers)
+        r_one = _eval(one.stages[-1], "PandaGraspObstacles", base_opts, episodes, workers)
         r_cur = o_tuned
-        if _plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **{f"{run.name}/{s.name}": s.curve() for s in run.stages}}, fig_dir / "one_shot.png", "steps"):
+        if _plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
             lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
         lines += [f"One-shot final policy on the obstacle scene: {_pct(r_one)}; curriculum's final: {_pct(r_cur)}. Paper: one-shot fails to lift after 11.5M steps.", ""]
     else:

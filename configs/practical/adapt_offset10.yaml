@@ -1,0 +1,17 @@
+# Table 3 with practical.yaml's base policy: fine-tune it on the changed task (0.5M steps;
+# the paper retrained 30 min for the offsets and 60 min for the moving cube).
+#   python -m rs_panda_grasp.curriculum configs/practical/adapt_offset10.yaml   (needs runs/practical/base)
+run: practical_adapt_offset10
+defaults:
+  env_options:
+    horizon: 600
+    reward: {lift_height: 2.0}
+  n_envs: 16
+  checkpoint_every: 250000
+  eval_episodes: 10
+stages:
+  - name: offset10
+    env: PandaGraspCube
+    start_from: runs/practical/base
+    timesteps: 500000
+    env_options: {object_offset: [0.0, 0.10]}

@@ -1,0 +1,120 @@
+"""Evaluation, report and video on small checkpoints trained here (never shipped ones)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import gymnasium as gym
+import imageio.v3 as iio
+import numpy as np
+import pytest
+import yaml
+from stable_baselines3 import PPO
+
+from rs_panda_grasp.curriculum import main as curriculum
+from rs_panda_grasp.evaluate import evaluate, main as evaluate_main
+from rs_panda_grasp.policies import CheckpointPolicy
+from rs_panda_grasp.rendering import available_backends
+from rs_panda_grasp.report import build_report, classify, load_run
+from rs_panda_grasp.video import record
+
+DEFAULTS = {
+    "env_options": {"horizon": 40},
+    "n_envs": 2,
+    "ppo": {"rollout_steps": 80, "batch_size": 40, "n_epochs": 1},
+    "checkpoint_every": 80,
+    "log_every": 80,
+    "eval_episodes": 1,
+}
+CURRICULUM = {
+    "run": "mini",
+    "defaults": DEFAULTS,
+    "stages": [
+        {"name": "base", "timesteps": 160},
+        {"name": "redundancy", "start_from": "base", "timesteps": 80, "env_options": {"reward": {"joint_limits": 1.0}}},
+        {"name": "smoothing", "start_from": "redundancy", "timesteps": 80,
+         "env_options": {"reward": {"joint_limits": 1.0, "smoothness": 1.0}}},
+        {"name": "obstacles", "start_from": "smoothing", "timesteps": 80, "env": "PandaGraspObstacles",
+         "env_options": {"reward": {"joint_limits": 1.0, "smoothness": 1.0, "collision": 5.0}}},
+    ],
+}
+
+
+@pytest.fixture(scope="module")
+def mini_runs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("mini")
+    config = folder / "mini.yaml"
+    config.write_text(yaml.safe_dump(CURRICULUM))
+    runs = folder / "runs"
+    assert curriculum([str(config), "--runs-dir", str(runs), "--no-progress"]) == 0
+    adapt = {"run": "mini_adapt_offset10", "defaults": DEFAULTS,
+             "stages": [{"name": "offset10", "start_from": str(runs / "mini" / "base"), "timesteps": 80,
+                         "env_options": {"object_offset": [0.0, 0.1]}}]}
+    config = folder / "adapt.yaml"
+    config.write_text(yaml.safe_dump(adapt))
+    assert curriculum([str(config), "--runs-dir", str(runs), "--no-progress"]) == 0
+    return runs
+
+
+def test_evaluate_json_fields_and_ranges(mini_runs, tmp_path):
+    out = tmp_path / "eval.json"
+    assert evaluate_main([str(mini_runs / "mini" / "base"), "--episodes", "3", "--workers", "2", "--json", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["env"] == "PandaGraspCube" and result["env_options"]["horizon"] == 40  # the checkpoint's own env
+    assert result["episodes"] == 3 and len(result["per_episode"]) == 3
+    assert all(e["steps"] == 40 for e in result["per_episode"])
+    assert 0.0 <= result["success_rate"] <= 1.0
+    lo, hi = result["success_rate_ci95"]
+    assert 0.0 <= lo <= result["success_rate"] <= hi <= 1.0
+    assert 0.0 <= result["joint_limit_step_percent"] <= 100.0
+    assert result["mean_abs_qacc"] > 0 and result["torque_smoothness"] > 0
+    assert np.isfinite(result["mean_return"])
+    # same seeds, one worker: identical per-episode results (deterministic policy)
+    again = evaluate(str(mini_runs / "mini" / "base"), episodes=3, workers=1)
+    assert [e["return"] for e in again["per_episode"]] == pytest.approx([e["return"] for e in result["per_episode"]])
+
+
+def test_mismatched_or_incomplete_checkpoints_are_clear_errors(mini_runs, tmp_path, capsys):
+    stage = tmp_path / "stage"
+    shutil.copytree(mini_runs / "mini" / "base", stage)
+    (stage / "final" / "vecnormalize.pkl").unlink()
+    with pytest.raises(ValueError, match="no vecnormalize.pkl"):
+        CheckpointPolicy(stage / "final")
+    other = PPO("MlpPolicy", gym.make("Pendulum-v1"), n_steps=64, batch_size=32)
+    other.save(stage / "final" / "model.zip")
+    shutil.copy(mini_runs / "mini" / "base" / "final" / "vecnormalize.pkl", stage / "final" / "vecnormalize.pkl")
+    with pytest.raises(ValueError, match=r"observations of shape \(3,\)"):
+        CheckpointPolicy(stage / "final")
+    assert evaluate_main([str(stage / "final")]) == 2
+    assert "shape (3,)" in capsys.readouterr().err
+
+
+def test_report_has_tables_figures_and_lists_missing(mini_runs):
+    run = load_run(mini_runs / "mini")
+    assert set(classify(run)) == {"base", "redundancy", "smoothing", "obstacles"}
+    report = build_report(mini_runs / "mini", episodes=1, workers=1)
+    text = report.read_text()
+    for heading in ("Table 1", "Table 2", "Table 3", "Fig. 7", "Figs. 8-9", "Learning curves", "One-shot"):
+        assert heading in text
+    assert "| PandaGraspSmallCube | 0/1 | 10/10 |" in text or "| PandaGraspSmallCube | 1/1 | 10/10 |" in text
+    assert "| cube +10 cm | " in text and "| cube +10 cm | missing" not in text  # the sibling adapt run is used
+    assert "| cube +20 cm | missing | missing" in text  # never filled in
+    figures = mini_runs / "mini" / "report"
+    for name in ("fig7_joint_limits.png", "fig8_torques.png", "fig9_joint_velocities.png", "curves_steps.png", "curves_wall.png"):
+        image = iio.imread(figures / name)
+        assert image.shape[0] > 100 and image.std() > 1, name
+    missing = json.loads((figures / "missing.json").read_text())
+    assert any("offset20" in m for m in missing) and any("one-shot" in m for m in missing)
+    assert not any("Fig. 7" in m for m in missing)
+
+
+@pytest.mark.skipif(not available_backends(), reason="no EGL/OSMesa library")
+def test_video_of_a_checkpoint(mini_runs, tmp_path):
+    policy = CheckpointPolicy(mini_runs / "mini" / "smoothing")
+    out = tmp_path / "policy.mp4"
+    result = record(policy.env_name, policy, out, policy.env_options, width=128, height=96, frame_skip=4)
+    frames = iio.imread(out)
+    assert result["frames"] == frames.shape[0] == 11  # 40 steps: every 4th (0..36), then the last (39)
+    assert frames.shape[1:] == (96, 128, 3) and frames.std() > 10
