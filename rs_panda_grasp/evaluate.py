@@ -154,6 +154,7 @@ def evaluate(
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
     options = dict(getattr(probe, "env_options", {}) if env_name is None else {})
+    options["scripted_start"] = 0.0  # a training-only reverse curriculum; evaluate from the task's start
     options.update(env_options or {})
     env_name = env_name or getattr(probe, "env_name", None) or "PandaGraspCube"
     from robosuite.environments.base import REGISTERED_ENVS

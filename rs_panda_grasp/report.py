@@ -269,6 +269,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     lines += [f"Every evaluation: {episodes} deterministic episodes, seeds 10000+, success = any step grasped with the object lifted `lift_height` (0.1 m) above rest.", ""]
     # Every evaluation keeps the base stage's horizon and reward weights (so returns compare).
     base_opts = dict((base.config.get("env_options") or {}) if base else {})
+    base_opts.pop("scripted_start", None)  # training-only warm starts: evaluate from the task's start
 
     # Table 1: objects
     lines += ["## Table 1: objects at fixed positions (base policy)", "", "| object | ours | paper |", "|---|---|---|"]
@@ -303,6 +304,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
             continue
         env = adapted.env
         opts = {**base_opts, **(adapted.config.get("env_options") or {})}
+        opts.pop("scripted_start", None)
         before = _eval(base, env, opts, episodes, workers)
         after = _eval(adapted, env, opts, episodes, workers)
         rows = adapted.curve()

@@ -481,8 +481,11 @@ class ProgressBar(BaseCallback):
 
 
 def evaluate(model: BaseAlgorithm, vecnorm: VecNormalize | None, stage_config: Mapping[str, Any], episodes: int, seed: int) -> dict[str, Any]:
-    """Deterministic episodes on a fresh env of the stage: success rate (any success step) and returns."""
-    env = make_env(stage_config["env"], stage_config["env_options"])
+    """Deterministic episodes on a fresh env of the stage: success rate (any success step) and returns.
+
+    Always from the task's own start state: a training-only ``scripted_start`` is switched off.
+    """
+    env = make_env(stage_config["env"], {**stage_config["env_options"], "scripted_start": 0.0})
     results = []
     try:
         for episode in range(episodes):

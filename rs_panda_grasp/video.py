@@ -151,6 +151,7 @@ def main(argv: list[str] | None = None) -> int:
         policy = load(args.checkpoint)
         env_name = args.env or getattr(policy, "env_name", None) or "PandaGraspCube"
         options = dict(getattr(policy, "env_options", {}) if not args.env else {})
+        options["scripted_start"] = 0.0  # show the task from its own start, not a training warm start
         options.update(parse_env_options(args.env_option))
         if args.viewer:
             view(env_name, policy, options, args.episodes, args.seed, args.camera)

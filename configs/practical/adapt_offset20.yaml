@@ -6,6 +6,7 @@ defaults:
   env_options:
     horizon: 600
     reward: {lift_height: 2.0}
+    scripted_start: 0.5
   n_envs: 16
   checkpoint_every: 250000
   eval_episodes: 10

@@ -122,6 +122,13 @@ class JointVelocityLaw:
         self.reference[:] = 0.0
         self.substep = self.n_substeps
 
+    def reset_to(self, reference: np.ndarray) -> None:
+        """Hold ``reference`` (rad/s) as the settled reference, e.g. after a warm start."""
+        self.ref_prev[:] = reference
+        self.ref_goal[:] = reference
+        self.reference[:] = reference
+        self.substep = self.n_substeps
+
     def set_goal(self, arm_action: np.ndarray) -> None:
         """Start a new policy interval towards ``clip(arm_action, -1, 1) * max_joint_velocity``."""
         self.ref_prev[:] = self.reference

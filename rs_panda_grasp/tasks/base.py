@@ -125,6 +125,12 @@ class PandaGraspEnv(ManipulationEnv):
             any finger geom. With whole fingers a PPO probe learned to press the open fingers'
             outsides against the cube: "both fingers touching" on 402 of 600 steps with the
             gripper fully open and nothing lifted. Pads need the object between the fingers.
+        scripted_start: probability that an episode starts where the scripted grasp
+            (:mod:`rs_panda_grasp.scripted`) has brought the scene after k steps, k drawn uniformly
+            from ``scripted_start_steps`` (default [0, 400]): a reverse curriculum for learning,
+            so that grasping and lifting states are visited from the start of training. The
+            episode then runs its full horizon from there. Default 0 (the paper's fixed start);
+            evaluation always uses 0.
         terminate_on_success: end the episode at the first successful step. Default False: the
             paper runs fixed 600-step episodes and reports the number of steps with success.
         kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
@@ -157,6 +163,8 @@ class PandaGraspEnv(ManipulationEnv):
         lift_height: float = 0.1,
         joint_limit_tolerance: float = 0.15,
         contact_geoms: str = "pads",
+        scripted_start: float = 0.0,
+        scripted_start_steps: Sequence[int] = (0, 400),
         terminate_on_success: bool = False,
         kv: Sequence[float] = PAPER_KV,
         max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
@@ -216,6 +224,14 @@ class PandaGraspEnv(ManipulationEnv):
         if contact_geoms not in ("pads", "fingers"):
             raise ValueError(f"contact_geoms must be 'pads' or 'fingers', got {contact_geoms!r}")
         self.contact_geoms = contact_geoms
+        if not (isinstance(scripted_start, (int, float)) and 0.0 <= scripted_start <= 1.0):
+            raise ValueError(f"scripted_start must be a probability in [0, 1], got {scripted_start!r}")
+        steps = tuple(scripted_start_steps)
+        if len(steps) != 2 or not all(isinstance(k, int) and k >= 0 for k in steps) or steps[0] > steps[1]:
+            raise ValueError(f"scripted_start_steps must be [min, max] non-negative integers, got {scripted_start_steps!r}")
+        self.scripted_start = float(scripted_start)
+        self.scripted_start_steps = steps
+        self.scripted_start_taken = 0
         self.terminate_on_success = bool(terminate_on_success)
         self.lean_step = bool(lean_step)
         self.initial_qpos = np.array(initial_qpos, dtype=np.float64)
@@ -389,6 +405,25 @@ class PandaGraspEnv(ManipulationEnv):
         d.ctrl[self._finger_act] = finger_targets(-1.0, self._finger_ctrl_low, self._finger_ctrl_high)
         self._warning_count = self._count_warnings()
         self._last_info = {}
+
+    def reset(self):
+        """robosuite's reset, then (with probability ``scripted_start``) a scripted warm start."""
+        observations = super().reset()
+        if self.scripted_start > 0.0 and self.rng.uniform() < self.scripted_start:
+            from rs_panda_grasp.scripted import ScriptedGrasp
+
+            k = int(self.rng.integers(self.scripted_start_steps[0], self.scripted_start_steps[1] + 1))
+            script = ScriptedGrasp()
+            script.reset(self)
+            for _ in range(k):
+                self._advance(script())
+            self.scripted_start_taken = k
+            self._law.reset_to(self._law.ref_goal)
+            self._warning_count = self._count_warnings()
+            observations = self._get_observations(force_update=True)
+        else:
+            self.scripted_start_taken = 0
+        return observations
 
     def _reset_scene(self) -> None:
         """Place scene objects at reset (subclasses); ``self.object_start_xy`` is this episode's object spot."""
