@@ -28,6 +28,8 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         checkpoint_every: 250000    # timesteps between checkpoints
         log_every: 1800             # timesteps between learning-curve rows
         eval_episodes: 10           # deterministic episodes after the stage
+        scripted_start_final: null  # null | p: anneal env_options.scripted_start linearly to p
+                                    #   over the stage (reverse curriculum handing over to q0 starts)
         save_replay_buffer: true    # SAC: keep the buffer with the latest checkpoint (for resume)
 
 Every problem is reported as one line ``file: key: problem`` (:class:`ConfigError`); the CLI
@@ -125,6 +127,7 @@ STAGE_DEFAULTS: dict[str, Any] = {
     "checkpoint_every": 250_000,
     "log_every": PAPER_ROLLOUT_STEPS,
     "eval_episodes": 10,
+    "scripted_start_final": None,
     "save_replay_buffer": True,
 }
 
@@ -259,6 +262,7 @@ STAGE_SCHEMA: dict[str, Callable[[Any], str | None]] = {
     "checkpoint_every": _int(1),
     "log_every": _int(1),
     "eval_episodes": _int(0),
+    "scripted_start_final": _optional(lambda v: None if _is_number(v) and 0.0 <= v <= 1.0 else "a probability in [0, 1]"),
     "save_replay_buffer": _bool,
     **{key: _mapping for key in NESTED_SCHEMAS},
 }

@@ -64,6 +64,12 @@ class GraspGymEnv(gym.Env):
     def step(self, action):
         return self.env.step_vector(action)
 
+    def set_scripted_start(self, probability: float) -> None:
+        """Change the reverse-curriculum probability between episodes (a training schedule's hook)."""
+        if not 0.0 <= probability <= 1.0:
+            raise ValueError(f"scripted_start must be a probability in [0, 1], got {probability!r}")
+        self.env.scripted_start = float(probability)
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None

@@ -64,6 +64,10 @@ CSV_COLUMNS = (
     "mean_success_steps",
     "mean_length",
     *(f"term_{name}" for name in TERM_NAMES),
+    # Episodes that began at the task's own initial state (not a scripted_start warm start) and
+    # their success rate: with a reverse curriculum, the number that predicts evaluation from q0.
+    "q0_episodes",
+    "q0_success_rate",
 )
 
 
@@ -137,7 +141,9 @@ class EpisodeStats(gym.Wrapper):
 
     def reset(self, **kwargs: Any):
         self._clear()
-        return self.env.reset(**kwargs)
+        result = self.env.reset(**kwargs)
+        self._from_q0 = self.env.unwrapped.env.scripted_start_taken == 0
+        return result
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
@@ -154,6 +160,7 @@ class EpisodeStats(gym.Wrapper):
             "length": self._length,
             "success": self._success_steps > 0,
             "success_steps": self._success_steps,
+            "from_q0": self._from_q0,
             "terms": dict(terms),
         }
         episode = {"r": self._return, "l": self._length, "t": time.perf_counter() - self._t0}
@@ -398,6 +405,9 @@ class LearningCurve(BaseCallback):
         }
         for name in TERM_NAMES:
             row[f"term_{name}"] = sum(e["terms"].get(name, 0.0) for e in eps) / n
+        from_q0 = [e for e in eps if e["from_q0"]]
+        row["q0_episodes"] = len(from_q0)
+        row["q0_success_rate"] = sum(e["success"] for e in from_q0) / len(from_q0) if from_q0 else float("nan")
         with open(self.csv_path, "a", newline="") as fh:
             csv.writer(fh).writerow([row[c] if isinstance(row[c], int) else f"{row[c]:.6g}" for c in CSV_COLUMNS])
         for key in CSV_COLUMNS[2:]:
@@ -405,6 +415,31 @@ class LearningCurve(BaseCallback):
         self.latest = row
         self._episodes = []
         self._next_row = (self.num_timesteps // self.log_every + 1) * self.log_every
+
+
+def scripted_start_probability(start: float, final: float | None, num_timesteps: int, total: int) -> float:
+    """The reverse curriculum's schedule: ``start`` annealed linearly to ``final`` over the stage."""
+    if final is None:
+        return start
+    fraction = min(max(num_timesteps / max(total, 1), 0.0), 1.0)
+    return start + (final - start) * fraction
+
+
+class ScriptedStartSchedule(BaseCallback):
+    """Sets every env's ``scripted_start`` from the schedule at each rollout (and so on resume too)."""
+
+    def __init__(self, start: float, final: float | None, total: int) -> None:
+        super().__init__()
+        self.start, self.final, self.total = start, final, total
+        self.current = start
+
+    def _on_rollout_start(self) -> None:
+        self.current = scripted_start_probability(self.start, self.final, self.num_timesteps, self.total)
+        self.training_env.env_method("set_scripted_start", self.current)
+        self.logger.record("grasp/scripted_start", self.current)
+
+    def _on_step(self) -> bool:
+        return True
 
 
 class Checkpointer(BaseCallback):
@@ -578,6 +613,9 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
         keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]
         checkpointer = Checkpointer(stage_dir, cfg["checkpoint_every"], vecnorm, curve, keep_buffer)
         callbacks: list[BaseCallback] = [curve, checkpointer]
+        if cfg["scripted_start_final"] is not None:
+            start_p = float(cfg["env_options"].get("scripted_start", 0.0))
+            callbacks.append(ScriptedStartSchedule(start_p, cfg["scripted_start_final"], cfg["timesteps"]))
         if progress:
             callbacks.append(ProgressBar(planned_timesteps(stage), stage.name, curve))
         remaining = cfg["timesteps"] - model.num_timesteps

@@ -86,6 +86,7 @@ def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
         (with_stage(algo="sac"), "stages[1].start_from", "trained ppo, this stage uses sac"),
         (with_stage(name="a"), "stages[1].name", "duplicate stage name"),
         (with_stage(timesteps=None), "stages[1].timesteps", "missing"),
+        (with_stage(scripted_start_final=1.5), "stages[1].scripted_start_final", "a probability in [0, 1]"),
     ],
 )
 def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, config, key, problem):

@@ -60,3 +60,33 @@ def test_evaluation_switches_warm_starts_off():
     assert result["env_options"]["scripted_start"] == 1.0
     result = evaluate("zero", "PandaGraspCube", {"horizon": 10}, episodes=1, workers=1)
     assert result["env_options"]["scripted_start"] == 0.0 and result["successes"] == 0
+
+
+def test_schedule_anneals_linearly_and_reaches_every_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from rs_panda_grasp.train import make_env, scripted_start_probability
+
+    assert scripted_start_probability(0.8, None, 500, 1000) == 0.8
+    assert scripted_start_probability(0.8, 0.0, 0, 1000) == pytest.approx(0.8)
+    assert scripted_start_probability(0.8, 0.0, 500, 1000) == pytest.approx(0.4)
+    assert scripted_start_probability(0.8, 0.0, 2000, 1000) == pytest.approx(0.0)
+    venv = DummyVecEnv([lambda: make_env("PandaGraspCube", {"scripted_start": 0.8, "horizon": 5})] * 2)
+    venv.env_method("set_scripted_start", 0.25)
+    assert [e.unwrapped.env.scripted_start for e in venv.envs] == [0.25, 0.25]
+    with pytest.raises(ValueError, match="scripted_start"):
+        venv.env_method("set_scripted_start", 1.5, indices=[0])
+    venv.close()
+
+
+@pytest.mark.parametrize("probability, from_q0", [(1.0, False), (0.0, True)])
+def test_episode_stats_say_whether_the_episode_began_at_q0(probability, from_q0):
+    from rs_panda_grasp.train import make_env
+
+    env = make_env("PandaGraspCube", {"scripted_start": probability, "scripted_start_steps": [5, 5], "horizon": 3})
+    env.reset(seed=1)
+    info = {}
+    for _ in range(3):
+        *_, info = env.step(np.zeros(8))
+    assert info["episode_stats"]["from_q0"] is from_q0
+    env.close()
