@@ -176,9 +176,13 @@ def _plot_curves(curves: dict[str, list[dict[str, float]]], path: pathlib.Path, 
         if cr:
             axes[0].plot(xs, [r.get(cr, math.nan) for r in rows], **style)
         if cu:
-            axes[1].plot(xs, [r.get(cu, math.nan) for r in rows], **style)
+            line = axes[1].plot(xs, [r.get(cu, math.nan) for r in rows], **style)[0]
+            q0 = [r.get("q0_success_rate", math.nan) for r in rows]
+            if any(not math.isnan(v) for v in q0) and any(r.get("q0_episodes", 0) != r.get("episodes", 0) for r in rows):
+                # warm-started training: the success of episodes that began at q0 is the one evaluation sees
+                axes[1].plot(xs, q0, ls="--", color=line.get_color(), label=f"{label}, from q0", ms=3)
         drawn = True
-    for ax, title in zip(axes, ("mean episode return", "success rate")):
+    for ax, title in zip(axes, ("mean episode return", "training success rate")):
         ax.set_xlabel("environment steps" if x == "steps" else "wall-clock seconds")
         ax.set_title(title)
         ax.grid(alpha=0.3)
