@@ -1,18 +1,19 @@
-# Table 3 with practical.yaml's base policy: fine-tune it on the changed task (0.5M steps;
+# Table 3 with practical_anneal.yaml's base policy: fine-tune it on the changed task (0.5M steps;
 # the paper retrained 30 min for the offsets and 60 min for the moving cube).
-#   python -m rs_panda_grasp.curriculum configs/practical/adapt_offset20.yaml   (needs runs/practical/base)
-run: practical_adapt_offset20
+#   python -m rs_panda_grasp.curriculum configs/practical/adapt_offset20.yaml   (needs runs/practical_anneal/base)
+run: practical_anneal_adapt_offset20
 defaults:
   env_options:
     horizon: 600
     reward: {lift_height: 2.0}
-    scripted_start: 0.5
+    scripted_start: 0.5            # warm starts on the new task, annealed to 0 over the stage
   n_envs: 16
+  scripted_start_final: 0.0
   checkpoint_every: 250000
   eval_episodes: 10
 stages:
   - name: offset20
     env: PandaGraspCube
-    start_from: runs/practical/base
+    start_from: runs/practical_anneal/base
     timesteps: 500000
     env_options: {object_offset: [0.0, 0.20]}

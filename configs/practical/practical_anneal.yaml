@@ -1,8 +1,18 @@
-# practical.yaml with the reverse curriculum handed over to the task's own start: the base stage
-# begins with 80% of its episodes warm-started from a scripted-grasp state (0-400 scripted steps)
-# and anneals that probability linearly to 0 by its last step, so that it ends training on the
-# distribution it is evaluated on (q0). Fine-tuning stages start every episode at q0.
-# Measured side by side with practical.yaml (constant 0.5): see README, "Learnability".
+# Our practical schedule, the one we recommend: the paper's curriculum (base, then redundancy,
+# smoothing, obstacles, each warm-started from the one before, 0.5M steps each) with three
+# measured changes that make the base task learnable in a 3M-step base stage on 2 CPU cores:
+#   * contacts on the finger pads (the task default, contact_geoms: pads), so that "both fingers
+#     touch" needs the object between the fingers (whole fingers were exploited, open, in a probe);
+#   * a dense lift term, lift_height: 2.0 = 2 x (fraction of the 0.1 m lift gained while grasped),
+#     because the paper's reward pays nothing between grasping and the 0.1 m success height;
+#   * a reverse curriculum: the base stage starts 80% of its training episodes where the scripted
+#     grasp has brought the scene after 0-400 steps, and anneals that probability linearly to 0
+#     by its last step, so that it ends on the distribution it is evaluated on (q0). Evaluation
+#     always starts at q0. Fine-tuning stages start every episode at q0.
+# Without warm starts, 3.4M steps never touched the cube with both pads; with a constant 0.5
+# (practical_constant.yaml) the policy succeeded from warm starts but not from q0. Measured
+# results: README, "Learnability". Everything else (Table 4 hyperparameters, nets, 600-step
+# episodes, the authors' tanh(10 d) reach term) is the paper's.
 #
 #   python -m rs_panda_grasp.curriculum configs/practical/practical_anneal.yaml   (output: runs/practical_anneal/)
 run: practical_anneal
