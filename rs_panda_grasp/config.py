@@ -31,6 +31,8 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         scripted_start_final: null  # null | p: anneal env_options.scripted_start linearly to p
                                     #   over the stage (reverse curriculum handing over to q0 starts)
         save_replay_buffer: true    # SAC: keep the buffer with the latest checkpoint (for resume)
+        select: last                # last | best: final/ holds the last weights, or the checkpoint
+                                    #   (or last weights) with the best deterministic evaluation
 
 Every problem is reported as one line ``file: key: problem`` (:class:`ConfigError`); the CLI
 turns it into exit status 2.
@@ -52,6 +54,7 @@ from rs_panda_grasp.rewards import BASELINE_WEIGHTS
 
 ALGOS = ("ppo", "sac")
 VEC_ENVS = ("dummy", "subproc")
+SELECTIONS = ("last", "best")
 ACTIVATIONS = ("relu", "tanh", "elu", "leaky_relu")
 
 #: The paper's PPO rollout: 3 episodes of 600 steps, summed over all envs.
@@ -129,6 +132,7 @@ STAGE_DEFAULTS: dict[str, Any] = {
     "eval_episodes": 10,
     "scripted_start_final": None,
     "save_replay_buffer": True,
+    "select": "last",
 }
 
 
@@ -264,6 +268,7 @@ STAGE_SCHEMA: dict[str, Callable[[Any], str | None]] = {
     "eval_episodes": _int(0),
     "scripted_start_final": _optional(lambda v: None if _is_number(v) and 0.0 <= v <= 1.0 else "a probability in [0, 1]"),
     "save_replay_buffer": _bool,
+    "select": _choice(SELECTIONS),
     **{key: _mapping for key in NESTED_SCHEMAS},
 }
 TOP_KEYS = ("run", "defaults", "stages")

@@ -6,7 +6,9 @@ A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
     progress.csv                   learning curve, one row per ``log_every`` steps
     tensorboard/                   SB3's logger in tensorboard format, plus our grasp/* scalars
     checkpoints/step_<N>/          model.zip, vecnormalize.pkl, checkpoint.json (+ replay_buffer.pkl, SAC)
-    final/                         the same, at the end of the stage
+    final/                         the same, at the end of the stage; with ``select: best``, a copy
+                                   of the best-evaluated checkpoint (last/ then holds the last
+                                   weights and selection.json every candidate's score)
     eval.json                      deterministic evaluation after the stage
     DONE                           written last
 
@@ -271,7 +273,7 @@ class Checkpoint:
 
 
 def _stage_dir_of(directory: Path) -> Path:
-    if directory.name == "final":
+    if directory.name in ("final", "last"):
         return directory.parent
     if directory.name.startswith("step_") and directory.parent.name == "checkpoints":
         return directory.parent.parent
@@ -581,7 +583,10 @@ def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool 
         atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
     final = stage_dir / "final"
     if not (final / "model.zip").is_file():
-        train_until_final(stage, stage_dir, start, progress, log)
+        if not (cfg["select"] == "best" and (stage_dir / "last" / "model.zip").is_file()):
+            train_until_final(stage, stage_dir, start, progress, log)
+        if cfg["select"] == "best":
+            select_best(stage, stage_dir, log)
     model, vecnorm, _ = load_policy(final, device=cfg["device"])
     result = evaluate(model, vecnorm, cfg, cfg["eval_episodes"], seed=cfg["seed"] + 10_000)
     result["num_timesteps"] = int(model.num_timesteps)
@@ -625,6 +630,39 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             except KeyboardInterrupt:
                 checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
                 raise
-        save_checkpoint(model, vecnorm, stage_dir / "final", curve.wall_seconds if remaining > 0 else wall_offset, keep_buffer)
+        wall = curve.wall_seconds if remaining > 0 else wall_offset
+        save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg["select"] == "best" else "final"), wall, keep_buffer)
     finally:
         venv.close()
+
+
+def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = print) -> Path:
+    """Score every checkpoint and the last weights by a deterministic evaluation; copy the best to ``final/``.
+
+    PPO's deterministic policy can swing between checkpoints (measured: success from q0 at 2.0M,
+    2.25M and 2.75M steps, none at 2.5M and 3.0M), so, like rl-zoo3's EvalCallback best model,
+    the stage hands on its best evaluated weights rather than its last. Score: success rate, then
+    mean return; on a tie the later checkpoint. Every score goes to ``selection.json``.
+    """
+    cfg = stage.config
+    candidates = sorted(
+        (p for p in (stage_dir / "checkpoints").glob("step_*") if (p / "model.zip").is_file()), key=lambda p: int(p.name[5:])
+    )
+    candidates.append(stage_dir / "last")
+    episodes = max(cfg["eval_episodes"], 1)
+    scores = []
+    for path in candidates:
+        model, vecnorm, _ = load_policy(path, device=cfg["device"])
+        result = evaluate(model, vecnorm, cfg, episodes, seed=cfg["seed"] + 20_000)
+        scores.append(
+            {"checkpoint": str(path.relative_to(stage_dir)), "num_timesteps": int(model.num_timesteps),
+             "success_rate": result["success_rate"], "mean_return": result["mean_return"]}
+        )
+        log(f"  {scores[-1]['checkpoint']}: success {result['success_rate']:.0%}, return {result['mean_return']:.1f}")
+    best = max(range(len(scores)), key=lambda i: (scores[i]["success_rate"], scores[i]["mean_return"], i))
+    chosen = candidates[best]
+    atomic_dir(stage_dir / "final", lambda tmp: shutil.copytree(chosen, tmp, dirs_exist_ok=True))
+    selection = {"episodes": episodes, "chosen": scores[best]["checkpoint"], "candidates": scores}
+    atomic_write_text(stage_dir / "selection.json", json.dumps(selection, indent=2) + "\n")
+    log(f"  selected {scores[best]['checkpoint']} ({scores[best]['num_timesteps']:,} steps) as final/")
+    return chosen

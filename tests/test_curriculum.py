@@ -223,3 +223,28 @@ def test_sac_stage_keeps_replay_buffer_with_latest_checkpoint_only(tmp_path):
     for key, value in base.policy.state_dict().items():
         assert th.equal(value, tuned_start.policy.state_dict()[key]), key
     assert json.loads((runs / "sac" / "tuned" / "eval.json").read_text())["episodes"] == 1
+
+
+def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
+    config = {
+        "run": "pick",
+        "defaults": {**TINY["defaults"], "select": "best"},
+        "stages": [{"name": "base", "timesteps": 300}, {"name": "next", "start_from": "base", "timesteps": 100}],
+    }
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    stage = runs / "pick" / "base"
+    selection = json.loads((stage / "selection.json").read_text())
+    names = [c["checkpoint"] for c in selection["candidates"]]
+    assert names[-1] == "last" and len(names) >= 3 and all(n.startswith("checkpoints/step_") for n in names[:-1])
+    key = lambda c: (c["success_rate"], c["mean_return"])
+    best = max(key(c) for c in selection["candidates"])
+    chosen = next(c for c in selection["candidates"] if c["checkpoint"] == selection["chosen"])
+    assert key(chosen) == best
+    # final/ is a byte-for-byte copy of the chosen candidate, and the next stage starts from it
+    assert (stage / "final" / "model.zip").read_bytes() == (stage / selection["chosen"] / "model.zip").read_bytes()
+    assert (stage / "last" / "model.zip").is_file()
+    chosen_model, _, _ = load_policy(stage / selection["chosen"])
+    next_stage = yaml.safe_load((runs / "pick" / "next" / "stage.yaml").read_text())
+    assert next_stage["start_from"] == "base"
+    assert json.loads((stage / "eval.json").read_text())["num_timesteps"] == chosen_model.num_timesteps

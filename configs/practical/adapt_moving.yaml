@@ -9,8 +9,9 @@ defaults:
     scripted_start: 0.5            # warm starts on the new task, annealed to 0 over the stage
   n_envs: 16
   scripted_start_final: 0.0
-  checkpoint_every: 250000
+  checkpoint_every: 100000
   eval_episodes: 10
+  select: best
 stages:
   - name: moving
     env: PandaGraspMovingCube

@@ -11,6 +11,7 @@ defaults:
   n_envs: 16
   checkpoint_every: 250000
   eval_episodes: 10
+  select: best
 stages:
   - name: all_penalties
     env: PandaGraspObstacles

@@ -15,19 +15,23 @@ defaults:
   n_envs: 16
   checkpoint_every: 250000
   eval_episodes: 10
+  select: best                     # final/ = the best-evaluated checkpoint (PPO swings between them)
 stages:
   - name: base
     timesteps: 3000000
   - name: redundancy
     start_from: base
     timesteps: 500000
+    checkpoint_every: 100000
     env_options: {reward: {joint_limits: 1.0}}
   - name: smoothing
     start_from: redundancy
     timesteps: 500000
+    checkpoint_every: 100000
     env_options: {reward: {joint_limits: 1.0, smoothness: 1.0}}
   - name: obstacles
     start_from: smoothing
     env: PandaGraspObstacles
     timesteps: 500000
+    checkpoint_every: 100000
     env_options: {reward: {joint_limits: 1.0, smoothness: 1.0, collision: 5.0}}
