@@ -22,7 +22,7 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         torch_threads: 1
         normalize: {obs: true, reward: false, clip_obs: 10.0}
         policy: {pi: [64, 64], vf: [128, 128], qf: [128, 128], activation: relu, squash: true,
-                 log_std_init: 0.0, ortho_init: true}
+                 mean_bound: null, log_std_init: 0.0, ortho_init: true}   # mean_bound: see train.py
         ppo: {...}                  # see PPO_DEFAULTS
         sac: {...}                  # see SAC_DEFAULTS
         checkpoint_every: 250000    # timesteps between checkpoints
@@ -104,6 +104,7 @@ POLICY_DEFAULTS: dict[str, Any] = {
     "qf": [128, 128],
     "activation": "relu",
     "squash": True,
+    "mean_bound": None,
     "log_std_init": 0.0,
     "ortho_init": True,
 }
@@ -246,6 +247,7 @@ POLICY_SCHEMA = {
     "qf": _layers,
     "activation": _choice(ACTIVATIONS),
     "squash": _bool,
+    "mean_bound": _optional(_float(0.0, exclusive=True)),
     "log_std_init": _float(),
     "ortho_init": _bool,
 }

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from rs_panda_grasp.config import ConfigError, Curriculum, load_config, shipped_configs, stage_yaml
+from rs_panda_grasp.config import STAGE_DEFAULTS, ConfigError, Curriculum, deep_merge, load_config, shipped_configs, stage_yaml
 
 USAGE_EXIT = 2
 
@@ -39,7 +39,8 @@ def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
         existing = runs_dir / cur.run / stage.name / "stage.yaml"
         if not existing.is_file():
             continue
-        before = yaml.safe_load(existing.read_text())
+        # a key added to the schema since that run, at its default, is no difference
+        before = deep_merge(STAGE_DEFAULTS, yaml.safe_load(existing.read_text()))
         now = yaml.safe_load(stage_yaml(stage))
         if before != now:
             keys = sorted(k for k in set(before) | set(now) if before.get(k) != now.get(k))

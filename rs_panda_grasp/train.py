@@ -108,12 +108,33 @@ class TanhGaussianActorCriticPolicy(ActorCriticPolicy):
     ``SquashedDiagGaussianDistribution`` (SAC's) before the networks are built. Log-probabilities of
     stored actions are recomputed through atanh, both when sampling and when updating, so the PPO
     ratio starts at exactly 1; the entropy bonus uses SB3's -log_prob estimate (no closed form).
+
+    ``mean_bound`` (None: unbounded, as SB3 and the paper) softly bounds the Gaussian's mean before
+    the tanh, m -> b tanh(m / b), the way SB3's gSDE clips its mean. Why: an unbounded mean runs
+    far past tanh's saturation, sampled actions round to +-1 in float32, their recomputed atanh is
+    capped at ~8.3 far from the mean, and after one minibatch step the PPO ratio exp(new - old
+    log-prob) overflows: measured, approx_kl reached 8e16 and the weights went NaN in 3 of 3
+    fine-tuning runs within 29k-202k steps. With b = 3, tanh(b) = 0.995 and a sample needs ~10 std
+    to saturate. The soft form keeps a gradient everywhere and leaves means within +-1 almost as they are.
     """
+
+    def __init__(self, *args: Any, mean_bound: float | None = None, **kwargs: Any) -> None:
+        self.mean_bound = mean_bound
+        super().__init__(*args, **kwargs)
 
     def _build(self, lr_schedule: Callable[[float], float]) -> None:
         self.action_dist = SquashedDiagGaussianDistribution(get_action_dim(self.action_space))
         self._squash_output = True  # SB3 then maps actions to bounds instead of clipping them
         super()._build(lr_schedule)
+
+    def _get_action_dist_from_latent(self, latent_pi: th.Tensor):
+        mean_actions = self.action_net(latent_pi)
+        if self.mean_bound is not None:
+            mean_actions = self.mean_bound * th.tanh(mean_actions / self.mean_bound)
+        return self.action_dist.proba_distribution(mean_actions, self.log_std)
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        return {**super()._get_constructor_parameters(), "mean_bound": self.mean_bound}
 
 
 # ---------------------------------------------------------------------------- envs
@@ -211,7 +232,12 @@ def algo_kwargs(stage: Stage) -> dict[str, Any]:
             "log_std_init": pol["log_std_init"],
             "ortho_init": pol["ortho_init"],
         }
-        policy = TanhGaussianActorCriticPolicy if pol["squash"] else "MlpPolicy"
+        if pol["squash"]:
+            policy = TanhGaussianActorCriticPolicy
+            if pol["mean_bound"] is not None:
+                policy_kwargs["mean_bound"] = pol["mean_bound"]
+        else:
+            policy = "MlpPolicy"
         return {"policy": policy, "n_steps": stage.n_steps(), "policy_kwargs": policy_kwargs, **kwargs, **common}
     policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
     return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, **params, **common}

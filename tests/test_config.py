@@ -86,6 +86,8 @@ def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
         (with_stage(algo="sac"), "stages[1].start_from", "trained ppo, this stage uses sac"),
         (with_stage(name="a"), "stages[1].name", "duplicate stage name"),
         (with_stage(timesteps=None), "stages[1].timesteps", "missing"),
+        (with_stage(policy={"mean_bound": -1.0}), "stages[1].policy.mean_bound", "a number > 0"),
+        (with_stage(select="first"), "stages[1].select", "one of last, best"),
         (with_stage(scripted_start_final=1.5), "stages[1].scripted_start_final", "a probability in [0, 1]"),
     ],
 )

@@ -155,6 +155,31 @@ def test_tanh_squashed_policy_bounds_and_consistent_log_prob():
     assert th.allclose(log_prob, log_prob_again, atol=1e-4)  # the PPO ratio starts at 1
 
 
+
+def test_mean_bound_keeps_the_pre_tanh_mean_bounded_and_survives_save_load(tmp_path):
+    stage = make_stage({"n_envs": 2, "env_options": {"horizon": 50}, "ppo": {"rollout_steps": 100, "batch_size": 50},
+                        "policy": {"mean_bound": 2.0}})
+    venv = make_vec_env(stage)
+    try:
+        model, _ = build_model(stage, venv)
+    finally:
+        venv.close()
+    with th.no_grad():
+        model.policy.action_net.bias.fill_(50.0)  # a mean far past tanh's saturation
+        obs = th.randn(64, 46)
+        latent = model.policy.mlp_extractor.forward_actor(obs)
+        mean = model.policy.get_distribution(obs).distribution.mean
+        assert th.all(mean <= 2.0) and th.all(mean > 1.9)  # b tanh(m / b), m >> b
+        unbounded = model.policy.action_net(latent)
+        assert th.all(unbounded > 40.0)
+        actions, _, log_prob = model.policy(obs)
+        _, log_prob_again, _ = model.policy.evaluate_actions(obs, actions)
+    assert th.all(th.isfinite(log_prob)) and th.allclose(log_prob, log_prob_again, atol=1e-3)
+    model.save(tmp_path / "m.zip")
+    from stable_baselines3 import PPO
+
+    assert PPO.load(tmp_path / "m.zip").policy.mean_bound == 2.0
+
 def _wait_for(predicate, timeout: float, proc: subprocess.Popen) -> None:
     deadline = time.monotonic() + timeout
     while not predicate():

@@ -12,6 +12,7 @@ defaults:
   checkpoint_every: 100000
   eval_episodes: 10
   select: best
+  policy: {mean_bound: 3.0}      # bounded pre-tanh mean: unbounded, 3 of 3 runs went NaN (train.py)
 stages:
   - name: moving
     env: PandaGraspMovingCube
