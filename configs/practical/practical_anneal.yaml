@@ -45,4 +45,7 @@ stages:
     env: PandaGraspObstacles
     timesteps: 500000
     checkpoint_every: 100000
-    env_options: {reward: {joint_limits: 1.0, smoothness: 1.0, collision: 5.0}}
+    env_options: {scripted_start: 0.5, reward: {joint_limits: 1.0, smoothness: 1.0, collision: 5.0}}
+    scripted_start_final: 0.0       # warm starts between the cylinders, annealed away
+    policy: {mean_bound: 3.0}
+    ppo: {learning_rate: 1.0e-4}
