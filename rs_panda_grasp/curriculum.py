@@ -100,6 +100,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("\ninterrupted; rerun the same command to resume from the latest checkpoint", file=sys.stderr)
         return 130
+    except Exception as exc:
+        from rs_panda_grasp.train import TrainingDiverged
+
+        if not isinstance(exc, TrainingDiverged):
+            raise
+        print(exc, file=sys.stderr)
+        return 1
     return 0
 
 

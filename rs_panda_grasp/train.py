@@ -73,6 +73,10 @@ CSV_COLUMNS = (
 )
 
 
+class TrainingDiverged(Exception):
+    """The policy's weights went NaN during learning (one line, naming the stage folder and step)."""
+
+
 class CheckpointError(Exception):
     """A path that does not hold a complete checkpoint (message says what is missing)."""
 
@@ -656,6 +660,15 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             except KeyboardInterrupt:
                 checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
                 raise
+            except ValueError as exc:
+                if "invalid values" not in str(exc):
+                    raise
+                # torch refused a NaN distribution: the weights diverged; save nothing from here
+                raise TrainingDiverged(
+                    f"{stage_dir}: training diverged (NaN in the policy) near step {model.num_timesteps:,}; "
+                    "checkpoints before it are kept and rerunning resumes from the latest; for the "
+                    "tanh-squashed policy set policy.mean_bound (e.g. 3.0)"
+                ) from exc
         wall = curve.wall_seconds if remaining > 0 else wall_offset
         save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg["select"] == "best" else "final"), wall, keep_buffer)
     finally:

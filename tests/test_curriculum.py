@@ -273,3 +273,23 @@ def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
     next_stage = yaml.safe_load((runs / "pick" / "next" / "stage.yaml").read_text())
     assert next_stage["start_from"] == "base"
     assert json.loads((stage / "eval.json").read_text())["num_timesteps"] == chosen_model.num_timesteps
+
+
+def test_a_diverged_run_ends_with_one_line_and_keeps_its_checkpoints(tmp_path, monkeypatch, capsys):
+    from stable_baselines3 import PPO
+
+    real_learn = PPO.learn
+
+    def learn_then_nan(self, total_timesteps, callback=None, **kwargs):
+        real_learn(self, 200, callback=callback, **kwargs)  # two rollouts, a checkpoint at 100
+        raise ValueError("Expected parameter loc ... to satisfy the constraint Real(), but found invalid values")
+
+    monkeypatch.setattr(PPO, "learn", learn_then_nan)
+    config = {**TINY, "run": "nan", "stages": [{"name": "base", "timesteps": 1000}]}
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "training diverged" in err[0] and "mean_bound" in err[0]
+    stage = runs / "nan" / "base"
+    assert not (stage / "final").exists() and not (stage / "DONE").exists()
+    assert any((p / "model.zip").is_file() for p in (stage / "checkpoints").glob("step_*"))
