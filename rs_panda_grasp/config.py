@@ -141,6 +141,10 @@ class ConfigError(Exception):
     """A config problem, already phrased as one line ``file: key: problem``."""
 
 
+class TrainingDiverged(Exception):
+    """The policy's weights went NaN during learning (one line, naming the stage folder and step)."""
+
+
 # ---------------------------------------------------------------------------- type checks
 # Each check returns None when the value is fine, or a short description of what was expected.
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from rs_panda_grasp.config import STAGE_DEFAULTS, ConfigError, Curriculum, deep_merge, load_config, shipped_configs, stage_yaml
+from rs_panda_grasp.config import STAGE_DEFAULTS, ConfigError, Curriculum, TrainingDiverged, deep_merge, load_config, shipped_configs, stage_yaml
 
 USAGE_EXIT = 2
 
@@ -100,11 +100,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("\ninterrupted; rerun the same command to resume from the latest checkpoint", file=sys.stderr)
         return 130
-    except Exception as exc:
-        from rs_panda_grasp.train import TrainingDiverged
-
-        if not isinstance(exc, TrainingDiverged):
-            raise
+    except TrainingDiverged as exc:
         print(exc, file=sys.stderr)
         return 1
     return 0

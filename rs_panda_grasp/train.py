@@ -51,7 +51,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from torch import nn
 from tqdm import tqdm
 
-from rs_panda_grasp.config import Stage, stage_yaml
+from rs_panda_grasp.config import Stage, TrainingDiverged, stage_yaml
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.rewards import TERM_NAMES
 
@@ -71,10 +71,6 @@ CSV_COLUMNS = (
     "q0_episodes",
     "q0_success_rate",
 )
-
-
-class TrainingDiverged(Exception):
-    """The policy's weights went NaN during learning (one line, naming the stage folder and step)."""
 
 
 class CheckpointError(Exception):
