@@ -24,6 +24,7 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         policy: {pi: [64, 64], vf: [128, 128], qf: [128, 128], activation: relu, squash: true,
                  mean_bound: null, log_std_init: 0.0, ortho_init: true}   # mean_bound: see train.py
         ppo: {...}                  # see PPO_DEFAULTS
+        pretrain: {rounds: 0, ...}  # see PRETRAIN_DEFAULTS: clone the scripted grasp before PPO
         sac: {...}                  # see SAC_DEFAULTS
         checkpoint_every: 250000    # timesteps between checkpoints
         log_every: 1800             # timesteps between learning-curve rows
@@ -109,6 +110,20 @@ POLICY_DEFAULTS: dict[str, Any] = {
     "ortho_init": True,
 }
 
+#: Demonstration initialisation (rs_panda_grasp/training/pretrain.py): rounds 0 = off (the paper's
+#: random start). With rounds > 0 a PPO stage that starts from scratch first clones the scripted
+#: grasp by DAgger (round 0 the script acts, later rounds the policy, sampling with exp(log_std)),
+#: then fits the critic to returns; log_std also becomes PPO's initial exploration noise.
+PRETRAIN_DEFAULTS: dict[str, Any] = {
+    "rounds": 0,
+    "episodes_per_round": 100,
+    "epochs": 15,
+    "batch_size": 2048,
+    "learning_rate": 1.0e-3,
+    "log_std": -1.5,
+    "value_epochs": 20,
+}
+
 NORMALIZE_DEFAULTS: dict[str, Any] = {"obs": True, "reward": False, "clip_obs": 10.0, "clip_reward": 10.0}
 
 STAGE_DEFAULTS: dict[str, Any] = {
@@ -128,6 +143,7 @@ STAGE_DEFAULTS: dict[str, Any] = {
     "policy": POLICY_DEFAULTS,
     "ppo": PPO_DEFAULTS,
     "sac": SAC_DEFAULTS,
+    "pretrain": PRETRAIN_DEFAULTS,
     "checkpoint_every": 250_000,
     "log_every": PAPER_ROLLOUT_STEPS,
     "eval_episodes": 10,
@@ -256,7 +272,22 @@ POLICY_SCHEMA = {
     "ortho_init": _bool,
 }
 NORMALIZE_SCHEMA = {"obs": _bool, "reward": _bool, "clip_obs": _float(0.0, exclusive=True), "clip_reward": _float(0.0, exclusive=True)}
-NESTED_SCHEMAS = {"ppo": PPO_SCHEMA, "sac": SAC_SCHEMA, "policy": POLICY_SCHEMA, "normalize": NORMALIZE_SCHEMA}
+PRETRAIN_SCHEMA = {
+    "rounds": _int(0),
+    "episodes_per_round": _int(1),
+    "epochs": _int(1),
+    "batch_size": _int(1),
+    "learning_rate": _float(0.0, exclusive=True),
+    "log_std": _float(),
+    "value_epochs": _int(0),
+}
+NESTED_SCHEMAS = {
+    "ppo": PPO_SCHEMA,
+    "sac": SAC_SCHEMA,
+    "policy": POLICY_SCHEMA,
+    "normalize": NORMALIZE_SCHEMA,
+    "pretrain": PRETRAIN_SCHEMA,
+}
 STAGE_SCHEMA: dict[str, Callable[[Any], str | None]] = {
     "name": _str,
     "env": _str,

@@ -76,18 +76,39 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
     return results
 
 
+def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) -> Curriculum:
+    """The curriculum with every stage's seed replaced (run folder ``<run>/seed_<k>``) and/or only some stages."""
+    stages = cur.stages
+    if names:
+        known = [s.name for s in stages]
+        unknown = [n for n in names if n not in known]
+        if unknown:
+            raise ConfigError(f"{cur.path}: --stages: unknown stage(s) {', '.join(unknown)}; stages: {', '.join(known)}")
+        stages = [s for s in stages if s.name in names]
+    run = cur.run
+    if seed is not None:
+        if seed < 0:
+            raise ConfigError(f"{cur.path}: --seed: expected a non-negative integer, got {seed}")
+        for s in stages:
+            s.config["seed"] = seed
+        run = f"{cur.run}/seed_{seed}"
+    return Curriculum(path=cur.path, run=run, stages=stages)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.curriculum", description=__doc__.split("\n\n")[1])
     parser.add_argument("config", nargs="?", help="curriculum YAML (see configs/)")
     parser.add_argument("--runs-dir", default="runs", type=Path, help="where runs/<run>/<stage>/ go (default: runs)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--check", action="store_true", help="validate the config (building each env once) and exit")
+    parser.add_argument("--seed", type=int, default=None, help="train every stage with this seed instead; output goes to runs/<run>/seed_<k>/")
+    parser.add_argument("--stages", nargs="+", default=None, metavar="NAME", help="run only these stages (a start_from stage must be done)")
     args = parser.parse_args(argv)
     if args.config is None:
         print(_usage(parser))
         return USAGE_EXIT
     try:
-        cur = load_config(args.config)
+        cur = select_stages(load_config(args.config), args.seed, args.stages)
         check_existing_output(cur, args.runs_dir)
     except ConfigError as exc:
         print(exc, file=sys.stderr)

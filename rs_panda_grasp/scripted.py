@@ -36,13 +36,17 @@ class ScriptedGrasp:
     damping: float = 1e-3
     do_lift: bool = True
     track_object: bool = True
+    #: Hand orientation to hold (3x3 world rotation); None: the episode's initial one. Behaviour
+    #: cloning passes the orientation at q0 so that its labels are one function of the state.
+    hold_rotation: np.ndarray | None = None
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
         self.stage = "approach"
         self.counter = 0
         d = env._mj_data
-        self.hold_rot = d.site_xmat[env._grip_site].reshape(3, 3).copy()
+        initial = d.site_xmat[env._grip_site].reshape(3, 3)
+        self.hold_rot = (initial if self.hold_rotation is None else np.asarray(self.hold_rotation).reshape(3, 3)).copy()
         self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
         self._jacp = np.zeros((3, env._mj_model.nv))
         self._jacr = np.zeros((3, env._mj_model.nv))
@@ -95,6 +99,15 @@ class ScriptedGrasp:
         qdot = self._joint_velocity(v)
         arm = np.clip(qdot / env._law.max_joint_velocity, -1.0, 1.0)
         return np.concatenate([arm, [gripper]])
+
+
+def nominal_hand_rotation(env: PandaGraspEnv) -> np.ndarray:
+    """The grip site's world rotation at the env's ``initial_qpos`` (forward kinematics on a scratch copy)."""
+    data = mujoco.MjData(env._mj_model)
+    data.qpos[:] = env._mj_data.qpos
+    data.qpos[env._arm_qpos] = env.initial_qpos
+    mujoco.mj_kinematics(env._mj_model, data)
+    return data.site_xmat[env._grip_site].reshape(3, 3).copy()
 
 
 def run_scripted_episode(env: PandaGraspEnv, policy: ScriptedGrasp | None = None, steps: int | None = None) -> dict:

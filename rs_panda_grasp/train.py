@@ -637,8 +637,18 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             (stage_dir / "progress.csv").unlink(missing_ok=True)  # rows of a run killed before its first checkpoint
             ckpt = resolve_checkpoint(start) if start is not None else None
             model, vecnorm = build_model(stage, venv, ckpt)
-            log(f"  starting from {ckpt.directory if ckpt else 'scratch'}")
             wall_offset = 0.0
+            if ckpt is None and cfg["pretrain"]["rounds"] > 0:
+                if stage.algo != "ppo":
+                    raise ValueError(f"{stage_dir}: pretrain is implemented for ppo stages only")
+                from rs_panda_grasp.training.pretrain import pretrain, write_result
+
+                result = pretrain(model, vecnorm, cfg, log)
+                write_result(result, stage_dir / "pretrain.json")
+                wall_offset = result.wall_seconds
+                # step_0 holds the cloned policy: resuming skips pretraining and selection can pick it
+                save_checkpoint(model, vecnorm, stage_dir / "checkpoints" / "step_0", wall_offset, False)
+            log(f"  starting from {ckpt.directory if ckpt else ('the cloned script' if cfg['pretrain']['rounds'] else 'scratch')}")
         model.set_logger(configure(str(stage_dir / "tensorboard"), ["tensorboard"]))
         curve = LearningCurve(stage_dir / "progress.csv", cfg["log_every"], wall_offset)
         keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]

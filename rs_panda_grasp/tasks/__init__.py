@@ -3,6 +3,7 @@
 from rs_panda_grasp.tasks.base import GYM_WRAPPER_KEYS, PAPER_Q0, STATE_DIM, STATE_LAYOUT, PandaGraspEnv
 from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
 from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
+from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES, PandaGraspAnyObject
 from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
 from rs_panda_grasp.tasks.obstacles import PandaGraspObstacles
 from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
@@ -17,15 +18,18 @@ TASKS = {
         PandaGraspScrewdriver,
         PandaGraspMovingCube,
         PandaGraspObstacles,
+        PandaGraspAnyObject,
     )
 }
 
 __all__ = [
     "GYM_WRAPPER_KEYS",
+    "OBJECT_FAMILIES",
     "PAPER_Q0",
     "STATE_DIM",
     "STATE_LAYOUT",
     "TASKS",
+    "PandaGraspAnyObject",
     "PandaGraspCube",
     "PandaGraspCylinder",
     "PandaGraspEnv",

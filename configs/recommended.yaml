@@ -1,0 +1,55 @@
+# Recommended: one robust base policy for every Table 1 object, position and start, then the paper's
+# fine-tuning curriculum (redundancy, smoothing, obstacles), each stage warm-started from the one before.
+#   python -m rs_panda_grasp.curriculum configs/recommended.yaml              (output: runs/recommended/)
+#   python -m rs_panda_grasp.curriculum configs/recommended.yaml --seed 1 --stages base   (second seed)
+# Departures from the paper (configs/full.yaml stays the paper's), each with its reason:
+#   * env PandaGraspAnyObject: the object family (6 cm cube, 4 cm cube, cylinder, screwdriver) is drawn
+#     per episode, its position uniform in +-9 cm (the robust distribution R is +-8 cm), 2% joint noise:
+#     the shipped practical_anneal policy, trained on one fixed start, lifted 1/40 on R and 0/40 on the
+#     other objects (issue 8), i.e. it replayed one trajectory;
+#   * pretrain (training/pretrain.py): the actor starts as a DAgger clone of the scripted grasp and the
+#     critic as a fit of its returns: with the paper's random start and the reverse curriculum, a probe on
+#     R lifted from q0 in ~3% of training episodes after 2.3M steps (FACTS.md); a 90-episode clone alone
+#     lifted 26/40 on R (deterministic, seeds 424242+), measured before this config was run;
+#   * networks 256-256 (Table 4: policy 64-64, value 128-128): one policy for four objects and a value of
+#     returns up to ~500; not ablated here;
+#   * PPO learning_rate 1e-4, ent_coef 0, target_kl 0.03 (Table 4: 3e-4, 1e-4, none): a fine-tuning of a
+#     policy that already works, so updates are kept small; not ablated here;
+#   * lift_height reward 2.0 (ours, as in practical_anneal): the paper pays nothing between grasping and
+#     the 0.1 m success height.
+# Everything else (controller, gains, 46-dim state, Eq. 1-7 terms, 600-step episodes, gamma, lambda,
+# clip, batch 512, rollout 1,800 steps) is the paper's.
+run: recommended
+defaults:
+  env: PandaGraspAnyObject
+  env_options:
+    horizon: 600
+    object_xy_range: [0.09, 0.09]
+    joint_noise: 0.02
+    reward: {lift_height: 2.0}
+  n_envs: 16
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5}
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
+  checkpoint_every: 250000
+  eval_episodes: 40
+  select: best
+stages:
+  - name: base
+    timesteps: 2000000
+    pretrain: {rounds: 6, episodes_per_round: 100}
+  - name: redundancy
+    start_from: base
+    timesteps: 500000
+    checkpoint_every: 100000
+    env_options: {reward: {joint_limits: 1.0}}
+  - name: smoothing
+    start_from: redundancy
+    timesteps: 500000
+    checkpoint_every: 100000
+    env_options: {reward: {joint_limits: 1.0, smoothness: 0.5}}
+  - name: obstacles
+    start_from: smoothing
+    env: PandaGraspObstacles
+    timesteps: 500000
+    checkpoint_every: 100000
+    env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}

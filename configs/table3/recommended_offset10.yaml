@@ -1,0 +1,22 @@
+# Table 3 from the recommended base policy: cube 10 cm further left (+y), fine-tuned for 250k steps (the paper: 30-60 min of
+# retraining), evaluated with +-2 cm jitter around the displaced spot and 2% joint noise.
+#   python -m rs_panda_grasp.curriculum configs/table3/recommended_offset10.yaml   (needs runs/recommended/base)
+run: recommended_offset10
+defaults:
+  env_options:
+    horizon: 600
+    object_xy_range: [0.02, 0.02]
+    joint_noise: 0.02
+    reward: {lift_height: 2.0}
+  n_envs: 16
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5}
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
+  checkpoint_every: 50000
+  eval_episodes: 40
+  select: best
+stages:
+  - name: offset10
+    env: PandaGraspCube
+    start_from: runs/recommended/base
+    timesteps: 250000
+    env_options: {object_offset: [0.0, 0.10]}

@@ -1,0 +1,102 @@
+"""Every Table 1 object in one scene, one of them drawn per episode: training for a policy that generalises.
+
+All four objects (6 cm cube, 4 cm cube, cylinder, screwdriver) are in the MuJoCo model from the
+start; each reset draws the family to grasp from ``self.rng`` and parks the others on the floor
+well away from the robot, so switching objects never re-parses the XML (a hard reset costs
+~0.15 s, FACTS.md). The grasped object's ids (body, free joint, geoms) are re-pointed at reset;
+everything else (state, reward, success, scripted grasp) reads them and is unchanged. The parked
+objects are not in the state, so the policy sees exactly what it sees on the single-object tasks.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+
+import numpy as np
+from robosuite.models.objects import BoxObject, CylinderObject, MujocoObject
+
+from rs_panda_grasp.tasks.base import PandaGraspEnv
+from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
+from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
+from rs_panda_grasp.tasks.screwdriver import ScrewdriverObject
+
+#: The object families, in the order of the paper's Table 1.
+OBJECT_FAMILIES: tuple[str, ...] = ("cube", "small_cube", "cylinder", "screwdriver")
+
+#: Where unused objects wait: on the floor, 1.5 m beside the table, 0.3 m apart (out of any reach).
+_PARK_X = 1.5
+_PARK_Y0 = -0.45
+_PARK_DY = 0.3
+
+
+def _make_family(family: str) -> MujocoObject:
+    """The object of one family, named after it (same size, mass and colour as its own task)."""
+    if family in ("cube", "small_cube"):
+        half = (PandaGraspCube.cube_size if family == "cube" else PandaGraspSmallCube.cube_size) / 2
+        return BoxObject(name=family, size=[half, half, half], rgba=[0.85, 0.2, 0.2, 1.0], density=1000.0)
+    if family == "cylinder":
+        r, h = PandaGraspCylinder.radius, PandaGraspCylinder.height
+        return CylinderObject(name=family, size=[r, h / 2], rgba=[0.2, 0.45, 0.85, 1.0], density=1000.0)
+    return ScrewdriverObject(family)
+
+
+class PandaGraspAnyObject(PandaGraspEnv):
+    """Grasp and lift one of the Table 1 objects, drawn uniformly per episode.
+
+    Option ``objects``: the families to draw from (default all of ``OBJECT_FAMILIES``); a single
+    family gives that object in this scene (useful to evaluate per object on one model).
+    """
+
+    description = "one of the four Table 1 objects, drawn per episode (option objects); the others parked off the table"
+
+    @classmethod
+    def _extra_option_names(cls) -> tuple[str, ...]:
+        return ("objects",)
+
+    def _configure_extra(self, objects: Sequence[str] = OBJECT_FAMILIES) -> None:
+        if isinstance(objects, str) or not isinstance(objects, Sequence) or not objects:
+            raise ValueError(f"objects must be a non-empty list of object families {list(OBJECT_FAMILIES)}, got {objects!r}")
+        unknown = [o for o in objects if o not in OBJECT_FAMILIES]
+        if unknown:
+            raise ValueError(f"objects: unknown famil{'y' if len(unknown) == 1 else 'ies'} {unknown}; known: {list(OBJECT_FAMILIES)}")
+        self.object_families = tuple(objects)
+        self.active_family = self.object_families[0]
+
+    def _make_object(self) -> MujocoObject:
+        self.candidates = {family: _make_family(family) for family in OBJECT_FAMILIES}
+        return self.candidates[self.active_family]
+
+    def _make_scene_objects(self) -> list[MujocoObject]:
+        return [obj for family, obj in self.candidates.items() if obj is not self.object]
+
+    def _load_model(self) -> None:
+        super()._load_model()
+        # The cylinder's contact patch (see tasks/cylinder.py) needs multi-point convex collision.
+        ET.SubElement(self.model.create_default_element("option"), "flag", attrib={"multiccd": "enable"})
+
+    def _setup_references(self) -> None:
+        super()._setup_references()
+        self._family_ids = {
+            family: (
+                self.sim.model.get_joint_qpos_addr(obj.joints[0])[0],
+                self.sim.model.get_joint_qvel_addr(obj.joints[0])[0],
+            )
+            for family, obj in self.candidates.items()
+        }
+
+    def _reset_internal(self) -> None:
+        # robosuite's _reset_internal re-runs _setup_references, which re-points the task's object
+        # ids (body, joint, geom mask) at ``self.object``: switching it here is all it takes.
+        family = self.object_families[int(self.rng.integers(len(self.object_families)))]
+        self.active_family = family
+        self.object = self.candidates[family]
+        super()._reset_internal()
+        d = self.sim.data
+        for i, (other, obj) in enumerate(self.candidates.items()):
+            if other == family:
+                continue
+            qpos, qvel = self._family_ids[other]
+            z = -float(obj.bottom_offset[2])
+            d.qpos[qpos : qpos + 7] = [_PARK_X, _PARK_Y0 + i * _PARK_DY, z, 1.0, 0.0, 0.0, 0.0]
+            d.qvel[qvel : qvel + 6] = 0.0

@@ -1,0 +1,200 @@
+"""Demonstration-initialised PPO: the actor cloned from the scripted grasp (DAgger), the critic fit to returns.
+
+Why: on randomised starts the paper's recipe, even with the reverse curriculum, lifted from q0
+in ~3% of training episodes after 2.3M steps (FACTS.md). The scripted grasp
+(:mod:`rs_panda_grasp.scripted`) succeeds on every object and position, so it is a teacher: PPO
+then starts from a policy that already grasps, and its updates refine it under the task's reward.
+
+How (Ross et al. 2011, DAgger, with DART-style noise injection):
+  round 0      the script acts; every visited state is labelled with the script's action;
+  rounds 1..   the current policy acts, *sampling* with the stage's exploration noise (the noise
+               PPO will use), while a shadow script labels the states it visits with what it would
+               do; the dataset grows and the actor is refit on all of it.
+The script holds the hand orientation of q0 (not the noisy start's), so labels are one function of
+the state. The actor is fit by mean squared error of its deterministic action (tanh of the mean,
+for the squashed policy) to the label, clipped inside (-1, 1) so that the mean stays finite. The
+observation statistics of VecNormalize are set from the dataset. Last, the critic is regressed on
+the discounted returns of the final round's episodes under the stage's reward, so that PPO's first
+advantages are not those of a random value function. Every env step taken here is counted
+(``pretrain.json``); the curriculum reports it beside PPO's own steps.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch as th
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.vec_env import VecNormalize
+
+from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+
+#: Labels are clipped to this magnitude: atanh(0.97) = 2.1 keeps the squashed mean finite.
+LABEL_CLIP = 0.97
+#: Training episodes' seeds start here (+ 100,000 per stage seed): far from evaluation seeds
+#: (stage seed + 10,000 and + 20,000 in training; 424,242 and up in the shipped results).
+SEED_BASE = 1_000_000
+
+
+@dataclass
+class PretrainResult:
+    env_steps: int
+    episodes: int
+    rounds: list[dict[str, Any]]
+    value_loss: float
+    wall_seconds: float
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "env_steps": self.env_steps,
+            "episodes": self.episodes,
+            "rounds": self.rounds,
+            "value_loss": self.value_loss,
+            "wall_seconds": self.wall_seconds,
+        }
+
+
+def _deterministic_action(policy: Any, obs: th.Tensor, squash: bool) -> th.Tensor:
+    mean = policy.get_distribution(obs).distribution.mean
+    return th.tanh(mean) if squash else mean
+
+
+def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[str, Any], squash: bool, rng: np.random.Generator) -> float:
+    params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
+    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
+    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(labels, dtype=th.float32)
+    n, batch = len(x), cfg["batch_size"]
+    loss_value = float("nan")
+    for _ in range(cfg["epochs"]):
+        order = th.as_tensor(rng.permutation(n))
+        total = 0.0
+        for start in range(0, n, batch):
+            idx = order[start : start + batch]
+            loss = ((_deterministic_action(policy, x[idx], squash) - y[idx]) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        loss_value = total / n
+    return loss_value
+
+
+def _fit_critic(policy: Any, obs: np.ndarray, returns: np.ndarray, cfg: Mapping[str, Any], rng: np.random.Generator) -> float:
+    params = list(policy.mlp_extractor.value_net.parameters()) + list(policy.value_net.parameters())
+    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
+    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(returns, dtype=th.float32)
+    n, batch = len(x), cfg["batch_size"]
+    loss_value = float("nan")
+    for _ in range(cfg["value_epochs"]):
+        order = th.as_tensor(rng.permutation(n))
+        total = 0.0
+        for start in range(0, n, batch):
+            idx = order[start : start + batch]
+            loss = ((policy.predict_values(x[idx]).squeeze(-1) - y[idx]) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        loss_value = total / n
+    return loss_value
+
+
+def _set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
+    vecnorm.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
+    vecnorm.obs_rms.var = obs.var(axis=0).astype(np.float64)
+    vecnorm.obs_rms.count = float(len(obs))
+
+
+def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
+    out = np.zeros(len(rewards))
+    running = 0.0
+    for t in range(len(rewards) - 1, -1, -1):
+        running = rewards[t] + gamma * running
+        out[t] = running
+    return out
+
+
+def pretrain(
+    model: BaseAlgorithm,
+    vecnorm: VecNormalize,
+    stage_config: Mapping[str, Any],
+    log: Callable[[str], None] = print,
+) -> PretrainResult:
+    """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic."""
+    cfg = stage_config["pretrain"]
+    squash = bool(stage_config["policy"]["squash"])
+    gamma = float(stage_config["ppo"]["gamma"])
+    policy = model.policy
+    rng = np.random.default_rng(stage_config["seed"])
+    th.manual_seed(stage_config["seed"])
+    options = {**stage_config["env_options"], "scripted_start": 0.0}
+    env = GraspGymEnv(task=stage_config["env"], **options)
+    t0 = time.perf_counter()
+    observations: list[np.ndarray] = []
+    labels: list[np.ndarray] = []
+    rounds: list[dict[str, Any]] = []
+    env_steps = episodes = 0
+    last_round_returns: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
+    try:
+        with th.no_grad():
+            policy.log_std.fill_(cfg["log_std"])
+        nominal = None
+        for r in range(cfg["rounds"]):
+            successes = 0
+            round_obs, round_returns = [], []
+            for _ in range(cfg["episodes_per_round"]):
+                obs, _ = env.reset(seed=SEED_BASE + 100_000 * stage_config["seed"] + episodes)
+                if nominal is None:
+                    nominal = nominal_hand_rotation(env.env)
+                script = ScriptedGrasp(hold_rotation=nominal)
+                script.reset(env.env)
+                ep_obs, ep_labels, ep_rewards, success = [], [], [], False
+                for _ in range(env.env.horizon):
+                    expert = script()
+                    if r == 0:
+                        action = expert
+                    else:
+                        normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
+                        with th.no_grad():
+                            sample = policy.get_distribution(th.as_tensor(normed)).sample()
+                        action = np.clip(sample.numpy().reshape(-1).astype(np.float64), -1.0, 1.0)
+                    ep_obs.append(obs.astype(np.float32))
+                    ep_labels.append(np.clip(expert, -LABEL_CLIP, LABEL_CLIP).astype(np.float32))
+                    obs, reward, terminated, truncated, info = env.step(action)
+                    ep_rewards.append(reward)
+                    success |= bool(info["success"])
+                    env_steps += 1
+                    if terminated or truncated:
+                        break
+                episodes += 1
+                successes += int(success)
+                observations.extend(ep_obs)
+                labels.extend(ep_labels)
+                round_obs.append(np.stack(ep_obs))
+                round_returns.append(_discounted(ep_rewards, gamma))
+            data_obs = np.stack(observations)
+            _set_obs_statistics(vecnorm, data_obs)
+            normed = vecnorm.normalize_obs(data_obs)
+            loss = _fit_actor(policy, normed, np.stack(labels), cfg, squash, rng)
+            who = "script" if r == 0 else "policy (sampled)"
+            rounds.append({"round": r, "actor": who, "episodes": cfg["episodes_per_round"], "success_rate": successes / cfg["episodes_per_round"],
+                           "dataset": len(data_obs), "actor_loss": loss})
+            log(f"  pretrain round {r}: {who} lifted {successes}/{cfg['episodes_per_round']}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
+            last_round_returns = (round_obs, round_returns)
+        value_obs = vecnorm.normalize_obs(np.concatenate(last_round_returns[0]))
+        value_loss = _fit_critic(policy, value_obs, np.concatenate(last_round_returns[1]).astype(np.float32), cfg, rng)
+        log(f"  pretrain critic: mse {value_loss:.3f} on {len(value_obs):,} returns")
+    finally:
+        env.close()
+    return PretrainResult(env_steps, episodes, rounds, value_loss, time.perf_counter() - t0)
+
+
+def write_result(result: PretrainResult, path: Path) -> None:
+    path.write_text(json.dumps(result.as_dict(), indent=2) + "\n")
