@@ -3,14 +3,15 @@
     python -m rs_panda_grasp.bench [--steps 6000] [--repeats 3] [--tasks PandaGraspCube ...] [--json out.json]
 
 Rows (all one process, random actions in [-1, 1], episodes of 600 steps with resets):
-* each task's lean learning path (``step_vector``, what the gymnasium env and training use),
-  measured in ``--repeats`` interleaved rounds over all tasks, best round reported: on a shared
-  machine, load from other processes only ever slows a round down, so the best round is the
-  fairest comparison between tasks; each task is checked against 80% of the nominal cube's rate;
+* each task through ``gymnasium.make`` and the episode-statistics wrapper (what training steps),
+  beside the raw physics bound of that task's own compiled model (``mj_step`` x 2 per env step,
+  no Python work); each task is checked against 80% of the nominal cube's rate;
 * the nominal cube through robosuite's ``env.step`` (observation dicts via observables);
 * the nominal cube through robosuite's generic ``Robot.control`` path (``lean_step=False``);
-* raw ``mujoco.mj_step`` on our compiled model, 2 per env step, no Python work (the bound);
 * robosuite's stock Lift, OSC_POSE, control_freq 250, hard_reset=False.
+
+Every row is the best of ``--repeats`` interleaved rounds: on a shared machine, load from other
+processes only ever slows a round down, so the best round is the fairest comparison.
 """
 
 from __future__ import annotations
@@ -44,46 +45,67 @@ def _rate(step: Callable[[], None], reset: Callable[[], None], steps: int, horiz
     return steps / (time.perf_counter() - t0)
 
 
-def task_meter(name: str, mode: str = "vector", seed: int = 0) -> Callable[[int], float]:
-    """Build a task once; the returned function measures its rate over a number of steps."""
+def task_meter(name: str, mode: str = "gym", seed: int = 0) -> Callable[[int], float]:
+    """Build a task once; the returned function measures its rate over a number of steps.
+
+    ``gym``: through ``gymnasium.make`` plus the episode statistics wrapper, exactly what training
+    steps; ``dict``: robosuite's ``env.step`` with observation dicts; ``robot_control``: robosuite's
+    generic ``Robot.control`` path (``lean_step=False``).
+    """
+    import gymnasium
     import robosuite
 
     import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.train import EpisodeStats
 
-    env = robosuite.make(name, robots="Panda", lean_step=(mode != "robot_control"), seed=seed)
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1, 1, size=(1024, 8))
+    actions = rng.uniform(-1, 1, size=(1024, 8)).astype(np.float32)
     i = [0]
+    if mode == "gym":
+        genv = EpisodeStats(gymnasium.make(f"rs_panda_grasp/{name}-v0", disable_env_checker=True).unwrapped)
+        genv.reset(seed=seed)
 
-    def step_vector():
-        env.step_vector(actions[i[0] % 1024])
-        i[0] += 1
+        def step():
+            genv.step(actions[i[0] % 1024])
+            i[0] += 1
+
+        return lambda steps: _rate(step, lambda: genv.reset(), steps)
+    env = robosuite.make(name, robots="Panda", lean_step=(mode != "robot_control"), seed=seed)
 
     def step_dict():
         env.step(actions[i[0] % 1024])
         i[0] += 1
 
-    return lambda steps: _rate(step_vector if mode == "vector" else step_dict, env.reset, steps)
+    return lambda steps: _rate(step_dict, env.reset, steps)
 
 
-def bench_task(name: str, steps: int, mode: str = "vector", seed: int = 0) -> float:
+def bench_task(name: str, steps: int, mode: str = "gym", seed: int = 0) -> float:
     return task_meter(name, mode, seed)(steps)
 
 
-def bench_raw_mujoco(steps: int) -> float:
+def raw_meter(name: str = "PandaGraspCube") -> Callable[[int], float]:
+    """The physics bound of a task's own compiled model: ``mj_step`` x substeps, no Python work."""
     import robosuite
 
     import rs_panda_grasp  # noqa: F401
 
-    env = robosuite.make("PandaGraspCube", robots="Panda")
+    env = robosuite.make(name, robots="Panda")
     env.reset()
     m, d = env.sim.model._model, env.sim.data._data
     substeps = env.n_substeps
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        for _ in range(substeps):
-            mujoco.mj_step(m, d)
-    return steps / (time.perf_counter() - t0)
+
+    def measure(steps: int) -> float:
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            for _ in range(substeps):
+                mujoco.mj_step(m, d)
+        return steps / (time.perf_counter() - t0)
+
+    return measure
+
+
+def bench_raw_mujoco(steps: int, name: str = "PandaGraspCube") -> float:
+    return raw_meter(name)(steps)
 
 
 def bench_stock_lift(steps: int, seed: int = 0) -> float:
@@ -111,16 +133,18 @@ def bench_stock_lift(steps: int, seed: int = 0) -> float:
 
 
 def run(steps: int, tasks: list[str], repeats: int = 3) -> dict:
+    """Every row, best of ``repeats`` interleaved rounds (each task's gym path beside its own bound)."""
     results: dict[str, float] = {}
-    meters = {name: task_meter(name, "vector") for name in tasks}
+    meters: dict[str, Callable[[int], float]] = {}
+    for name in tasks:
+        meters[f"{name} (gym path)"] = task_meter(name, "gym")
+        meters[f"{name} (raw mj_step bound)"] = raw_meter(name)
+    meters["PandaGraspCube (robosuite env.step, obs dict)"] = task_meter("PandaGraspCube", "dict")
+    meters["PandaGraspCube (Robot.control path)"] = task_meter("PandaGraspCube", "robot_control")
     for _ in range(repeats):
-        for name, meter in meters.items():
-            key = f"{name} (step_vector)"
+        for key, meter in meters.items():
             results[key] = max(results.get(key, 0.0), meter(steps))
-    results["PandaGraspCube (robosuite env.step, obs dict)"] = bench_task("PandaGraspCube", steps, "dict")
-    results["PandaGraspCube (Robot.control path)"] = bench_task("PandaGraspCube", max(steps // 3, 600), "robot_control")
-    results["raw mujoco.mj_step x2"] = bench_raw_mujoco(steps)
-    results["stock Lift OSC_POSE"] = bench_stock_lift(max(steps // 3, 600))
+    results["stock Lift OSC_POSE"] = max(bench_stock_lift(max(steps // 3, 600)) for _ in range(repeats))
     return results
 
 
@@ -134,17 +158,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     results = run(args.steps, args.tasks, args.repeats)
-    nominal = results.get("PandaGraspCube (step_vector)")
+    nominal = results.get("PandaGraspCube (gym path)")
     lift = results["stock Lift OSC_POSE"]
-    raw = results["raw mujoco.mj_step x2"]
-    print(f"{'setup':<52} {'env steps/s':>12} {'x stock Lift':>13} {'% of raw':>9} {'% of cube':>10}")
+    print(f"{'setup':<52} {'env steps/s':>12} {'x stock Lift':>13} {'% of own bound':>15} {'% of cube':>10}")
     for name, rate in results.items():
-        rel = f"{100 * rate / nominal:9.0f}%" if nominal else ""
-        print(f"{name:<52} {rate:12.0f} {rate / lift:13.2f} {100 * rate / raw:8.1f}% {rel}")
+        bound = results.get(name.replace("(gym path)", "(raw mj_step bound)")) if name.endswith("(gym path)") else None
+        rel = f"{100 * rate / nominal:9.0f}%" if nominal and name.endswith("(gym path)") else ""
+        own = f"{100 * rate / bound:14.0f}%" if bound else " " * 15
+        print(f"{name:<52} {rate:12.0f} {rate / lift:13.2f} {own} {rel}")
     if nominal:
-        slow = [k for k in results if k.endswith("(step_vector)") and results[k] < FLOOR * nominal]
+        slow = [k for k in results if k.endswith("(gym path)") and results[k] < FLOOR * nominal]
         verdict = "every task" if not slow else "BELOW: " + ", ".join(slow)
-        print(f"{verdict} at >= {FLOOR:.0%} of the nominal cube's step_vector rate")
+        print(f"{verdict} at >= {FLOOR:.0%} of the nominal cube's gym-path rate")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=2)

@@ -44,10 +44,36 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+#: Initial states that agree to this many decimals (metres, radians) count as the same start.
+START_DECIMALS = 9
+
+
+def start_fingerprint(env) -> str:
+    """A short digest of the episode's initial MuJoCo state (qpos, qvel): equal digests, same start."""
+    import hashlib
+
+    d = env._mj_data
+    state = np.concatenate([d.qpos, d.qvel]).round(START_DECIMALS) + 0.0  # + 0.0 folds -0.0 into 0.0
+    return hashlib.sha1(state.tobytes()).hexdigest()[:12]
+
+
+def distinct_episodes(episodes: list[dict]) -> list[dict]:
+    """One episode per distinct (start, return): identical episodes are one trial, not many.
+
+    A deterministic policy on an env without randomness runs the same episode every time; counting
+    it n times would give a confidence interval that the data cannot support.
+    """
+    seen: dict[tuple[str, float], dict] = {}
+    for e in episodes:
+        seen.setdefault((e.get("start", f"seed {e.get('seed')}"), round(e["return"], 6)), e)
+    return list(seen.values())
+
+
 def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
     """One evaluation episode on the lean path; returns its metrics (and traces if asked)."""
     env.rng = np.random.default_rng(seed)
     env.reset()
+    start = start_fingerprint(env)
     policy.reset(env)
     obs = env.state_vector().copy()
     ret, success_steps, near_limit_steps, collision_steps = 0.0, 0, 0, 0
@@ -78,6 +104,7 @@ def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
             break
     out: dict[str, Any] = {
         "seed": seed,
+        "start": start,
         "success": success_steps > 0,
         "return": ret,
         "steps": steps,
@@ -115,14 +142,19 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
     """Aggregate per-episode metrics into the report's numbers."""
     n = len(episodes)
     wins = sum(e["success"] for e in episodes)
-    lo, hi = wilson_interval(wins, n)
+    trials = distinct_episodes(episodes)
+    trial_wins = sum(e["success"] for e in trials)
+    lo, hi = wilson_interval(trial_wins, len(trials))
     lifts = [e["time_to_first_lift"] for e in episodes if e["time_to_first_lift"] is not None]
     returns = np.array([e["return"] for e in episodes])
     return {
         "episodes": n,
         "successes": wins,
         "success_rate": wins / n if n else 0.0,
-        "success_rate_ci95": [lo, hi],
+        "distinct_starts": len({e.get("start", f"seed {e.get('seed')}") for e in episodes}),
+        "distinct_episodes": len(trials),
+        "distinct_successes": trial_wins,
+        "success_rate_ci95": [lo, hi],  # over distinct episodes: the trials the data holds
         "mean_return": float(returns.mean()) if n else 0.0,
         "std_return": float(returns.std()) if n else 0.0,
         "mean_success_steps": float(np.mean([e["success_steps"] for e in episodes])) if n else 0.0,
@@ -189,6 +221,21 @@ def evaluate(
     return result
 
 
+def _success_line(result: dict) -> str:
+    lo, hi = result["success_rate_ci95"]
+    n, k = result["distinct_episodes"], result["distinct_successes"]
+    if n == 1:
+        outcome = "succeeds" if k else "fails"
+        return (f"  success            1 distinct start ({result['episodes']} identical episodes): {outcome}; "
+                "no interval from one trial (randomise the env: object_xy_range, joint_noise)")
+    line = f"  success            {result['successes']}/{result['episodes']} = {100 * result['success_rate']:.0f}% "
+    if n < result["episodes"]:
+        line += f"(only {n} distinct episodes, {k} successful; 95% CI over them {100 * lo:.0f}-{100 * hi:.0f}%)"
+    else:
+        line += f"(95% CI {100 * lo:.0f}-{100 * hi:.0f}%)"
+    return line
+
+
 def _format(result: dict) -> str:
     lo, hi = result["success_rate_ci95"]
     lift = result["time_to_first_lift_mean_s"]
@@ -196,8 +243,7 @@ def _format(result: dict) -> str:
         [
             f"{result['checkpoint']} on {result['env']} "
             + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward"),
-            f"  success            {result['successes']}/{result['episodes']} = {100 * result['success_rate']:.0f}% "
-            f"(95% CI {100 * lo:.0f}-{100 * hi:.0f}%)",
+            _success_line(result),
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
             f"  steps with success {result['mean_success_steps']:.1f} per episode",
             f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps",

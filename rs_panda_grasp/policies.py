@@ -40,15 +40,20 @@ class ScriptedPolicy:
 
 
 class RandomPolicy:
-    """Uniform random actions from a seeded generator."""
+    """Uniform random actions, seeded per episode from the env's seeded generator.
+
+    Seeding at each ``reset`` (not once per process) makes an episode's actions a function of its
+    seed alone, so evaluation gives the same episodes whatever the number of workers.
+    """
 
     name = "random"
 
     def __init__(self, seed: int = 0) -> None:
+        self.seed = seed
         self.rng = np.random.default_rng(seed)
 
     def reset(self, env: PandaGraspEnv) -> None:
-        pass
+        self.rng = np.random.default_rng([self.seed, int(env.rng.integers(2**63))])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.rng.uniform(-1.0, 1.0, 8)
@@ -102,7 +107,8 @@ class CheckpointPolicy:
 
 
 def load(spec: str) -> Policy:
-    """``scripted``, ``random``, ``zero`` or a checkpoint path (stage dir, final/, step_N/ or model.zip)."""
+    """``scripted``, ``random``, ``zero``, a checkpoint path (stage dir, final/, step_N/ or model.zip)
+    or an exported policy (``.onnx`` or ``.pt`` from :mod:`rs_panda_grasp.export`)."""
     if spec == "scripted":
         return ScriptedPolicy()
     if spec == "random":
@@ -112,6 +118,10 @@ def load(spec: str) -> Policy:
     path = pathlib.Path(spec)
     if not path.exists():
         raise FileNotFoundError(f"checkpoint {spec!r} does not exist (or use one of: {', '.join(BUILTIN)})")
+    if path.is_file() and path.suffix in (".onnx", ".pt"):
+        from rs_panda_grasp.export import ExportedPolicy
+
+        return ExportedPolicy(path)
     return CheckpointPolicy(path)
 
 

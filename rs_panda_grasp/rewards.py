@@ -31,7 +31,7 @@ def velocity_reward(ee_velocity: np.ndarray, distance: float, radius: float) -> 
     """r_v = 1 - tanh(mean |v_ee|) over the 6 Cartesian components, only within ``radius`` of the object."""
     if distance >= radius:
         return 0.0
-    return 1.0 - math.tanh(float(np.mean(np.abs(ee_velocity))))
+    return 1.0 - math.tanh(float(np.add.reduce(np.abs(ee_velocity))) / len(ee_velocity))  # the mean, minus np.mean's wrapper
 
 
 def gripper_open_reward(grip_action: float) -> float:
@@ -88,7 +88,7 @@ def joint_limit_penalty(near_limit: np.ndarray) -> float:
 
 def smoothness_penalty(qacc: np.ndarray) -> float:
     """p_sm = -tanh(mean |qddot|) over the arm joints (Eq. 6), qddot from MuJoCo's ``qacc``."""
-    return -math.tanh(float(np.mean(np.abs(qacc))))
+    return -math.tanh(float(np.add.reduce(np.abs(qacc))) / len(qacc))
 
 
 def collision_penalty(collided: bool) -> float:

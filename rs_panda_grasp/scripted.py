@@ -39,6 +39,17 @@ class ScriptedGrasp:
     #: Hand orientation to hold (3x3 world rotation); None: the episode's initial one. Behaviour
     #: cloning passes the orientation at q0 so that its labels are one function of the state.
     hold_rotation: np.ndarray | None = None
+    #: Choose the stage from the current state alone (see :meth:`stage_from_state`) instead of the
+    #: episode's history. A teacher that labels states another policy visits (DAgger) must be a
+    #: function of the state: the history-driven script, shadowing a policy that hesitated, counts
+    #: its 40 closing steps and then labels "lift" where nothing is held.
+    stateless: bool = False
+    #: Stateless stages: "close" within this distance (m) of the grasp point, "descend" within
+    #: this horizontal distance above it, "failed" when the fingers are this close with nothing held.
+    close_radius: float = 0.02
+    descend_radius: float = 0.02
+    closed_gap: float = 0.006
+    settled_finger_speed: float = 0.01
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -63,11 +74,35 @@ class ScriptedGrasp:
         JJt = J @ J.T + self.damping * np.eye(6)
         return J.T @ np.linalg.solve(JJt, twist)
 
+    def stage_from_state(self, grip: np.ndarray, obj: np.ndarray) -> str:
+        """The stage the current state calls for: lift when held, close at the grasp point,
+        descend when above it, else approach; fingers closed on nothing reopen (approach/descend)."""
+        env = self.env
+        left, right = env.finger_contacts()
+        gap = float(np.sum(np.abs(env._mj_data.qpos[env._finger_qpos])))
+        if left and right:
+            squeezing = float(np.max(np.abs(env._mj_data.qvel[env._finger_qvel]))) > self.settled_finger_speed
+            if not squeezing or self.env.object_height() > 0.005:
+                return "lift" if self.do_lift else "hold"
+            return "close"  # fingers still closing on the object: wait for the grip to settle
+        grasp_point = np.array([obj[0], obj[1], obj[2] - self.grasp_depth])
+        failed = gap < self.closed_gap
+        if np.linalg.norm(grip - grasp_point) < self.close_radius and not failed:
+            return "close"
+        # a cone opening upwards: high above the object a coarse alignment is enough to start down
+        # (descending tracks the object's xy anyway); near it the hand must be on target
+        above = grip[2] - grasp_point[2]
+        if above > -0.005 and np.linalg.norm(grip[:2] - obj[:2]) < self.descend_radius + 0.3 * max(above, 0.0):
+            return "descend"
+        return "approach"
+
     def __call__(self, obs: np.ndarray | None = None) -> np.ndarray:
         env = self.env
         d = env._mj_data
         grip = d.site_xpos[env._grip_site].copy()
         obj = d.xpos[env._object_body].copy()
+        if self.stateless:
+            self.stage = self.stage_from_state(grip, obj)
         feed_forward = np.zeros(3)
         if self.track_object and self.stage in ("approach", "descend", "close"):
             self.target_xy = obj[:2].copy()
@@ -75,17 +110,17 @@ class ScriptedGrasp:
         gripper = -1.0
         if self.stage == "approach":
             target = np.array([*self.target_xy, obj[2] + self.approach_height])
-            if np.linalg.norm(target - grip) < 0.02:
+            if np.linalg.norm(target - grip) < 0.02 and not self.stateless:
                 self.stage = "descend"
         if self.stage == "descend":
             target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
-            if np.linalg.norm(target - grip) < 0.008:
+            if np.linalg.norm(target - grip) < 0.008 and not self.stateless:
                 self.stage, self.counter = "close", 0
         if self.stage == "close":
             target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
             gripper = 1.0
             self.counter += 1
-            if self.counter >= self.close_steps:
+            if self.counter >= self.close_steps and not self.stateless:
                 self.stage = "lift" if self.do_lift else "hold"
         if self.stage in ("lift", "hold"):
             gripper = 1.0

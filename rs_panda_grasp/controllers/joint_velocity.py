@@ -62,6 +62,18 @@ def _as_vector(values: float | Sequence[float], n: int, name: str) -> np.ndarray
     return arr
 
 
+def index_or_slice(indices: Sequence[int]) -> slice | np.ndarray:
+    """A slice for consecutive indices (a view: no copy, no fancy indexing), else the index array.
+
+    Reading ``data.qvel[slice]`` costs a fraction of ``data.qvel[index_array]``, and a slice can be
+    written through (``out=``), which matters at two controller calls per env step.
+    """
+    idx = np.asarray(indices, dtype=np.int64)
+    if len(idx) and np.array_equal(idx, np.arange(idx[0], idx[0] + len(idx))):
+        return slice(int(idx[0]), int(idx[0]) + len(idx))
+    return idx
+
+
 def finger_targets(grip_action: float, ctrl_low: np.ndarray, ctrl_high: np.ndarray) -> np.ndarray:
     """Map a gripper command in [-1, 1] (-1 fully open, +1 fully closed) to finger position targets.
 
@@ -114,6 +126,10 @@ class JointVelocityLaw:
         self.reference = np.zeros(n)
         self.substep = self.n_substeps
         self.torques = np.zeros(n)
+        self._sel = index_or_slice(self.dof)
+        self._act_sel = index_or_slice(self.actuators)
+        self._diff = np.zeros(n)
+        self._err = np.zeros(n)
 
     def reset(self) -> None:
         """Zero reference: the arm holds still (gravity compensated)."""
@@ -141,20 +157,42 @@ class JointVelocityLaw:
         if self.substep < self.n_substeps:
             self.substep += 1
         frac = self.substep / self.n_substeps
-        self.reference[:] = self.ref_prev + frac * (self.ref_goal - self.ref_prev)
+        np.subtract(self.ref_goal, self.ref_prev, out=self._diff)
+        self._diff *= frac
+        np.add(self.ref_prev, self._diff, out=self.reference)
         return self.reference
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
         """Torques for the current state; needs ``qM``, ``qfrc_bias`` and ``qfrc_passive`` current (mj_step1)."""
-        qdot = data.qvel[self.dof]
-        self._vec[self.dof] = self.kv * (qdot_ref - qdot)
+        sel, err, tau = self._sel, self._err, self.torques
+        np.subtract(qdot_ref, data.qvel[sel], out=err)
+        if isinstance(sel, slice):
+            np.multiply(self.kv, err, out=self._vec[sel])
+        else:
+            self._vec[sel] = self.kv * err
         mujoco.mj_mulM(self.model, data, self._mv, self._vec)
-        tau = self._mv[self.dof]
-        tau += data.qfrc_bias[self.dof]
-        tau -= data.qfrc_passive[self.dof]
-        tau += self.frictionloss * np.tanh(qdot_ref / self.friction_smoothing)
-        np.clip(tau, self.torque_low, self.torque_high, out=self.torques)
-        return self.torques
+        np.add(self._mv[sel], data.qfrc_bias[sel], out=tau)
+        np.subtract(tau, data.qfrc_passive[sel], out=tau)
+        np.divide(qdot_ref, self.friction_smoothing, out=err)
+        np.tanh(err, out=err)
+        err *= self.frictionloss
+        tau += err
+        np.maximum(tau, self.torque_low, out=tau)  # np.clip's Python wrapper costs more than the clip
+        np.minimum(tau, self.torque_high, out=tau)
+        return tau
+
+    def step_physics(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """The policy interval's physics: per substep ``ctrl <- law(state)``, ``mj_step2``, ``mj_step1``.
+
+        ``mj_step1`` after the integration leaves kinematics, contacts, ``qM`` and ``qfrc_bias``
+        current, so the next substep's torques need no extra ``mj_forward`` and observations are
+        never a substep stale.
+        """
+        ctrl, act = data.ctrl, self._act_sel
+        for _ in range(self.n_substeps):
+            ctrl[act] = self.compute(data, self.next_reference())
+            mujoco.mj_step2(model, data)
+            mujoco.mj_step1(model, data)
 
 
 class PaperJointVelocityController(Controller):

@@ -42,6 +42,7 @@ from rs_panda_grasp.controllers.joint_velocity import (
     PAPER_KV,
     JointVelocityLaw,
     finger_targets,
+    index_or_slice,
     paper_controller_config,
 )
 
@@ -72,12 +73,16 @@ GYM_WRAPPER_KEYS = ["robot0_proprio-state", "object-state"]
 PROPRIO_KEYS = tuple(list(STATE_LAYOUT)[:8])
 OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
 
+#: An object this far (m) above its rest height counts as lifted off its support: a collision of
+#: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
+LIFTED_HEIGHT = 0.01
 #: Objects must start at least this far (m) inside the table edge.
 _TABLE_EDGE_MARGIN = 0.05
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
 
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
+_WARNING_INDEX = np.array([int(w) for w in _WARNINGS])
 
 # Options of ManipulationEnv that users may still pass through (rendering, cameras, seed...).
 _PASSTHROUGH = {
@@ -319,9 +324,12 @@ class PandaGraspEnv(ManipulationEnv):
         self._arm_dof = np.array(robot._ref_joint_vel_indexes, dtype=np.int64)
         self._arm_act = np.array(robot._ref_actuators_indexes_dict["right"], dtype=np.int64)
         self._finger_qpos = np.array(robot._ref_gripper_joint_pos_indexes["right"], dtype=np.int64)
+        self._finger_qvel = np.array(robot._ref_gripper_joint_vel_indexes["right"], dtype=np.int64)
         self._finger_act = np.array(robot._ref_joint_gripper_actuator_indexes["right"], dtype=np.int64)
         self._finger_ctrl_low = m.actuator_ctrlrange[self._finger_act, 0].copy()
         self._finger_ctrl_high = m.actuator_ctrlrange[self._finger_act, 1].copy()
+        self._finger_closed = finger_targets(1.0, self._finger_ctrl_low, self._finger_ctrl_high)
+        self._finger_span = finger_targets(-1.0, self._finger_ctrl_low, self._finger_ctrl_high) - self._finger_closed
         self._grip_site = int(robot.eef_site_id["right"])
         self._object_body = self.sim.model.body_name2id(self.object.root_body)
         self._object_qpos = self.sim.model.get_joint_qpos_addr(self.object.joints[0])[0]
@@ -337,6 +345,10 @@ class PandaGraspEnv(ManipulationEnv):
         robot_root = self.sim.model.body_name2id(robot.robot_model.root_body)
         self._is_robot = m.body_rootid[m.geom_bodyid] == m.body_rootid[robot_root]
         self._is_obstacle = self._geom_mask(self._obstacle_geom_names())
+        self._has_obstacles = bool(self._is_obstacle.any())
+        self._contact_code = (self._is_left * 1 + self._is_right * 2 + self._is_object * 4).astype(np.int64)
+        if np.any(self._contact_code > 4) or np.any(self._contact_code == 3):
+            raise ValueError("a finger geom is also an object geom (or both fingers'): contact codes would be ambiguous")
         self._law = JointVelocityLaw(
             m,
             self._arm_dof,
@@ -344,6 +356,9 @@ class PandaGraspEnv(ManipulationEnv):
             n_substeps=self.n_substeps,
             **self._controller_params,
         )
+        self._arm_qpos_sel = index_or_slice(self._arm_qpos)
+        self._arm_dof_sel = index_or_slice(self._arm_dof)
+        self._finger_qpos_sel = index_or_slice(self._finger_qpos)
         self._state = np.zeros(STATE_DIM)
         self._vel6 = np.zeros(6)
         self._quat_wxyz = np.zeros(4)
@@ -436,11 +451,11 @@ class PandaGraspEnv(ManipulationEnv):
     def state_vector(self) -> np.ndarray:
         """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
         m, d, s = self._mj_model, self._mj_data, self._state
-        q = d.qpos[self._arm_qpos]
+        q = d.qpos[self._arm_qpos_sel]
         np.sin(q, out=s[0:7])
         np.cos(q, out=s[7:14])
-        s[14:21] = d.qvel[self._arm_dof]
-        s[21:23] = d.qpos[self._finger_qpos]
+        s[14:21] = d.qvel[self._arm_dof_sel]
+        s[21:23] = d.qpos[self._finger_qpos_sel]
         s[23:26] = d.site_xpos[self._grip_site]
         mujoco.mju_mat2Quat(self._quat_wxyz, d.site_xmat[self._grip_site])
         s[26:29] = self._quat_wxyz[1:]
@@ -456,21 +471,23 @@ class PandaGraspEnv(ManipulationEnv):
         return s
 
     def finger_contacts(self) -> tuple[bool, bool]:
-        """(left, right): whether each finger touches the object, from MuJoCo's contact list."""
+        """(left, right): whether each finger touches the object, from MuJoCo's contact list.
+
+        Each geom carries a code (left finger 1, right finger 2, object 4); a contact's two codes
+        sum to 5 exactly for left-finger/object and to 6 for right-finger/object, so one
+        ``bincount`` over the contact list answers both.
+        """
         d = self._mj_data
         if d.ncon == 0:
             return False, False
-        g1 = d.contact.geom1
-        g2 = d.contact.geom2
-        obj1, obj2 = self._is_object[g1], self._is_object[g2]
-        left = bool(np.any((self._is_left[g1] & obj2) | (self._is_left[g2] & obj1)))
-        right = bool(np.any((self._is_right[g1] & obj2) | (self._is_right[g2] & obj1)))
-        return left, right
+        sums = self._contact_code[d.contact.geom].sum(axis=1)
+        counts = np.bincount(sums, minlength=7)
+        return bool(counts[5]), bool(counts[6])
 
     def obstacle_collision(self, object_lifted: bool) -> tuple[str, str] | None:
         """The first (geom, geom) pair where the robot, or the lifted object, touches an obstacle."""
         d = self._mj_data
-        if d.ncon == 0 or not self._is_obstacle.any():
+        if d.ncon == 0 or not self._has_obstacles:
             return None
         g1 = d.contact.geom1
         g2 = d.contact.geom2
@@ -482,7 +499,8 @@ class PandaGraspEnv(ManipulationEnv):
         return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
 
     def _count_warnings(self) -> int:
-        return sum(int(self._mj_data.warning[w].number) for w in _WARNINGS)
+        number = self._mj_data.warning.number  # one array read, not three struct lookups
+        return int(number[_WARNING_INDEX].sum())
 
     # ----------------------------------------------------------------- stepping
     def _validate_action(self, action: Any) -> np.ndarray:
@@ -491,20 +509,19 @@ class PandaGraspEnv(ManipulationEnv):
             raise ValueError(
                 f"{type(self).__name__}: action must have shape (8,) (7 joint velocities + 1 gripper), got shape {a.shape}"
             )
-        if not np.all(np.isfinite(a)):
+        # a finite sum proves every entry finite (cheap); only a non-finite sum needs the full check
+        if not math.isfinite(float(np.add.reduce(a))) and not np.all(np.isfinite(a)):
             bad = np.flatnonzero(~np.isfinite(a)).tolist()
             raise ValueError(f"{type(self).__name__}: action has non-finite entries at indices {bad}: {a.tolist()}")
         return a
 
     def _advance(self, action: np.ndarray) -> None:
         """One policy step of control and physics on the lean path."""
-        m, d, law = self._mj_model, self._mj_data, self._law
+        d, law = self._mj_data, self._law
         law.set_goal(action[:7])
-        d.ctrl[self._finger_act] = finger_targets(action[7], self._finger_ctrl_low, self._finger_ctrl_high)
-        for _ in range(law.n_substeps):
-            d.ctrl[self._arm_act] = law.compute(d, law.next_reference())
-            mujoco.mj_step2(m, d)
-            mujoco.mj_step1(m, d)
+        grip = min(1.0, max(-1.0, float(action[7])))  # finger_targets, with its constants precomputed
+        d.ctrl[self._finger_act] = self._finger_closed + (0.5 * (1.0 - grip)) * self._finger_span
+        law.step_physics(self._mj_model, d)
         self._advance_scene()
 
     def _advance_scene(self) -> None:
@@ -542,7 +559,7 @@ class PandaGraspEnv(ManipulationEnv):
         reward, _, info = self._post_action(a)
         terminated = bool(info["success"] and self.terminate_on_success)
         truncated = bool(not terminated and self.done)
-        obs = self.state_vector().copy()
+        obs = self._state.copy()  # _evaluate computed it from this very data
         if info["sim_unstable"]:
             np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
         return obs, reward, terminated, truncated, info
@@ -582,16 +599,17 @@ class PandaGraspEnv(ManipulationEnv):
         d = self._mj_data
         unstable = self._count_warnings() > self._warning_count or not bool(np.isfinite(d.qacc).all())
         s = self.state_vector()
-        distance = float(np.linalg.norm(s[43:46]))
+        dx, dy, dz = s[43:46].tolist()
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
         left, right = self.finger_contacts()
         height = self.object_height()
         success = bool(left and right and height > self.lift_height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[7])
-        q = d.qpos[self._arm_qpos]
+        q = d.qpos[self._arm_qpos_sel]
         near_limit = R.joint_limit_proximity(q, self._joint_low, self._joint_high, self.joint_limit_tolerance)
-        qacc = d.qacc[self._arm_dof]
-        collision = self.obstacle_collision(object_lifted=height > 0.01)
+        qacc = d.qacc[self._arm_dof_sel]
+        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
         r_d = R.distance_reward(distance, self.distance_scale)
         r_v = R.velocity_reward(s[30:36], distance, self.velocity_radius)
         terms = {
@@ -620,8 +638,8 @@ class PandaGraspEnv(ManipulationEnv):
             "grasped": bool(left and right),
             "distance": distance,
             "object_height": height,
-            "joints_near_limit": near_limit.copy(),
-            "mean_abs_qacc": float(np.mean(np.abs(qacc))),
+            "joints_near_limit": near_limit,  # a fresh array every step
+            "mean_abs_qacc": float(np.add.reduce(np.abs(qacc))) / len(qacc),
             "collision": collision is not None,
             "collision_pair": collision,
             "sim_unstable": bool(unstable),

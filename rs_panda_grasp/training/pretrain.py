@@ -10,8 +10,11 @@ How (Ross et al. 2011, DAgger, with DART-style noise injection):
   rounds 1..   the current policy acts, *sampling* with the stage's exploration noise (the noise
                PPO will use), while a shadow script labels the states it visits with what it would
                do; the dataset grows and the actor is refit on all of it.
-The script holds the hand orientation of q0 (not the noisy start's), so labels are one function of
-the state. The actor is fit by mean squared error of its deterministic action (tanh of the mean,
+The teacher is the script in its stateless mode (its stage chosen from the current state, not from
+the episode's history) holding the hand orientation of q0 (not the noisy start's), so labels are
+one function of the state: measured, the history-driven teacher let the cloned policy fall from
+84/100 lifts after round 1 to 17/100 after round 2, as its closing counter labelled "lift" in
+states the policy reached without a grasp; the stateless script itself lifts 99/100 on R. The actor is fit by mean squared error of its deterministic action (tanh of the mean,
 for the squashed policy) to the label, clipped inside (-1, 1) so that the mean stays finite. The
 observation statistics of VecNormalize are set from the dataset. Last, the critic is regressed on
 the discounted returns of the final round's episodes under the stage's reward, so that PPO's first
@@ -153,7 +156,7 @@ def pretrain(
                 obs, _ = env.reset(seed=SEED_BASE + 100_000 * stage_config["seed"] + episodes)
                 if nominal is None:
                     nominal = nominal_hand_rotation(env.env)
-                script = ScriptedGrasp(hold_rotation=nominal)
+                script = ScriptedGrasp(hold_rotation=nominal, stateless=True)
                 script.reset(env.env)
                 ep_obs, ep_labels, ep_rewards, success = [], [], [], False
                 for _ in range(env.env.horizon):

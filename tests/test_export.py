@@ -1,0 +1,110 @@
+"""Exported policies (ONNX, TorchScript) act exactly as their checkpoint, and bad input fails cleanly."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from rs_panda_grasp.curriculum import main as curriculum
+from rs_panda_grasp.evaluate import evaluate
+from rs_panda_grasp.export import ExportedPolicy, main as export_main
+from rs_panda_grasp.policies import CheckpointPolicy, load
+
+TINY = {
+    "run": "tiny",
+    "defaults": {
+        "env_options": {"horizon": 40, "object_xy_range": [0.03, 0.03], "joint_noise": 0.02},
+        "n_envs": 2,
+        "ppo": {"rollout_steps": 80, "batch_size": 40, "n_epochs": 1},
+        "checkpoint_every": 80,
+        "log_every": 80,
+        "eval_episodes": 1,
+    },
+    "stages": [{"name": "base", "timesteps": 160}],
+}
+
+
+@pytest.fixture(scope="module")
+def stage_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("export")
+    cfg = root / "tiny.yaml"
+    cfg.write_text(yaml.safe_dump(TINY))
+    assert curriculum([str(cfg), "--runs-dir", str(root / "runs"), "--no-progress"]) == 0
+    return root / "runs" / "tiny" / "base"
+
+
+def recorded_states(n: int = 1000) -> np.ndarray:
+    """States from real episodes of the task under random actions (randomised starts)."""
+    from rs_panda_grasp.gym_env import GraspGymEnv
+
+    env = GraspGymEnv(object_xy_range=[0.05, 0.05], joint_noise=0.02, horizon=200)
+    rng = np.random.default_rng(3)
+    states, seed = [], 0
+    obs, _ = env.reset(seed=seed)
+    while len(states) < n:
+        states.append(obs)
+        obs, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 8))
+        if terminated or truncated:
+            seed += 1
+            obs, _ = env.reset(seed=seed)
+    env.close()
+    return np.array(states)
+
+
+@pytest.mark.parametrize("suffix", [".onnx", ".pt"])
+def test_exported_actions_equal_checkpoint(stage_dir, tmp_path, suffix):
+    out = tmp_path / f"policy{suffix}"
+    assert export_main([str(stage_dir), "-o", str(out)]) == 0
+    meta = json.loads((tmp_path / f"policy{suffix}.json").read_text())
+    assert meta["input"]["shape"] == ["batch", 46] and meta["output"]["shape"] == ["batch", 8]
+    assert meta["control"]["policy_rate_hz"] == 250 and meta["control"]["kv"] == [8.0, 7.0, 6.0, 4.0, 2.0, 0.5, 0.1]
+    assert meta["env"] == "PandaGraspCube" and meta["env_options"]["joint_noise"] == 0.02
+    states = recorded_states()
+    reference = CheckpointPolicy(stage_dir)
+    expected = np.array([reference(s) for s in states])
+    exported = ExportedPolicy(out)
+    batched = exported.act_batch(states)
+    assert batched.shape == (len(states), 8)
+    np.testing.assert_allclose(batched, expected, atol=1e-5, rtol=0)
+    assert np.abs(expected).max() <= 1.0 and np.ptp(expected, axis=0).max() > 1e-3  # not a constant policy
+
+
+def test_evaluate_exported_matches_checkpoint(stage_dir, tmp_path):
+    out = tmp_path / "policy.onnx"
+    assert export_main([str(stage_dir), "-o", str(out)]) == 0
+    a = evaluate(str(stage_dir), episodes=3, seed=11, workers=1)
+    b = evaluate(str(out), episodes=3, seed=11, workers=1)
+    assert b["env"] == a["env"]
+    assert [e["success"] for e in a["per_episode"]] == [e["success"] for e in b["per_episode"]]
+    np.testing.assert_allclose([e["return"] for e in b["per_episode"]], [e["return"] for e in a["per_episode"]], atol=1e-3)
+    assert isinstance(load(str(out)), ExportedPolicy)
+
+
+def test_export_bad_input_is_one_line_and_writes_nothing(stage_dir, tmp_path, capsys):
+    assert export_main([str(stage_dir), "-o", str(tmp_path / "policy.h5")]) == 2
+    assert "unknown suffix" in capsys.readouterr().err
+    assert export_main([str(stage_dir), "-o", str(tmp_path / "no" / "such" / "policy.onnx")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        import os
+
+        if not os.access(locked, os.W_OK):  # root can write anywhere: nothing to check then
+            assert export_main([str(stage_dir), "-o", str(locked / "policy.onnx")]) == 2
+            assert "not writable" in capsys.readouterr().err
+    finally:
+        locked.chmod(0o700)
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    (bare / "stage.yaml").write_text((stage_dir / "stage.yaml").read_text())
+    (bare / "final").mkdir()
+    (bare / "final" / "model.zip").write_bytes((stage_dir / "final" / "model.zip").read_bytes())
+    assert export_main([str(bare), "-o", str(tmp_path / "policy.onnx")]) == 2
+    err = capsys.readouterr().err
+    assert "vecnormalize.pkl" in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "locked"]
