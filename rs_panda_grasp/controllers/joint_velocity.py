@@ -28,7 +28,7 @@ from __future__ import annotations
 import copy
 import json
 import pathlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import mujoco
 import numpy as np
@@ -130,6 +130,9 @@ class JointVelocityLaw:
         self._act_sel = index_or_slice(self.actuators)
         self._diff = np.zeros(n)
         self._err = np.zeros(n)
+        #: Optional ``f(reference) -> reference`` applied at every physics tick (deploy_check's
+        #: recorder and rate limiter); the interpolation then continues from what it returned.
+        self.reference_hook: Callable[[np.ndarray], np.ndarray] | None = None
 
     def reset(self) -> None:
         """Zero reference: the arm holds still (gravity compensated)."""
@@ -160,6 +163,8 @@ class JointVelocityLaw:
         np.subtract(self.ref_goal, self.ref_prev, out=self._diff)
         self._diff *= frac
         np.add(self.ref_prev, self._diff, out=self.reference)
+        if self.reference_hook is not None:
+            self.reference[:] = self.reference_hook(self.reference)
         return self.reference
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:

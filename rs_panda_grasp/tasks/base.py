@@ -76,6 +76,8 @@ OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
 #: An object this far (m) above its rest height counts as lifted off its support: a collision of
 #: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
 LIFTED_HEIGHT = 0.01
+#: MuJoCo physics step (s): the paper's 500 Hz. ``deploy_check`` runs 1 ms, the Panda's 1 kHz.
+PAPER_PHYSICS_TIMESTEP = 0.002
 #: Objects must start at least this far (m) inside the table edge.
 _TABLE_EDGE_MARGIN = 0.05
 #: Joint noise never puts a joint closer than this (rad) to its limit.
@@ -139,6 +141,8 @@ class PandaGraspEnv(ManipulationEnv):
         terminate_on_success: end the episode at the first successful step. Default False: the
             paper runs fixed 600-step episodes and reports the number of steps with success.
         kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
+        physics_timestep: MuJoCo's step, seconds (default 0.002, the paper's 500 Hz); it must divide
+            the policy interval. 0.001 runs the controller at the real Panda's 1 kHz (deploy_check).
         lean_step: use the lean step path (default) or robosuite's ``Robot.control`` path.
         initial_qpos: the robot's initial joints (default: the authors' q0).
         control_freq, horizon, hard_reset, seed, has_offscreen_renderer, ...: as in robosuite,
@@ -175,6 +179,7 @@ class PandaGraspEnv(ManipulationEnv):
         max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
         friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
         lean_step: bool = True,
+        physics_timestep: float = PAPER_PHYSICS_TIMESTEP,
         initial_qpos: Sequence[float] = PAPER_Q0,
         control_freq: float = 250,
         horizon: int = 600,
@@ -239,6 +244,13 @@ class PandaGraspEnv(ManipulationEnv):
         self.scripted_start_taken = 0
         self.terminate_on_success = bool(terminate_on_success)
         self.lean_step = bool(lean_step)
+        substeps = (1.0 / control_freq) / physics_timestep if physics_timestep > 0 else 0.0
+        if not (isinstance(physics_timestep, (int, float)) and physics_timestep > 0 and abs(substeps - round(substeps)) < 1e-9 and round(substeps) >= 1):
+            raise ValueError(
+                f"physics_timestep must be a positive number of seconds that divides the policy interval 1/control_freq "
+                f"= {1.0 / control_freq:g} s, got {physics_timestep!r}"
+            )
+        self.physics_timestep = float(physics_timestep)
         self.initial_qpos = np.array(initial_qpos, dtype=np.float64)
         if self.initial_qpos.shape != (7,):
             raise ValueError(f"initial_qpos must have 7 entries, got {len(self.initial_qpos)}")
@@ -260,6 +272,13 @@ class PandaGraspEnv(ManipulationEnv):
             use_camera_obs=use_camera_obs,
             **robosuite_kwargs,
         )
+
+    def initialize_time(self, control_freq: float) -> None:
+        """robosuite's timing, with our ``physics_timestep`` (default 2 ms, the paper's) in MuJoCo's model."""
+        super().initialize_time(control_freq)
+        self.model_timestep = self.physics_timestep
+        if getattr(self, "sim", None) is not None:
+            self.sim.model._model.opt.timestep = self.physics_timestep
 
     # ----------------------------------------------------------------- subclass hooks
     @classmethod

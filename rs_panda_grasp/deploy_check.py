@@ -1,0 +1,261 @@
+"""Run a policy in simulation the way a real Panda would, and check its commands against Franka's limits.
+
+    python -m rs_panda_grasp.deploy_check POLICY [--env NAME] [--env-option key=value ...]
+        [--episodes 20] [--seed 424242] [--rate-limit] [--json out.json]
+
+POLICY is an exported file (``.onnx``/``.pt`` from :mod:`rs_panda_grasp.export`), a checkpoint, or
+``scripted``. The policy acts at 250 Hz as in training; its joint-velocity references are
+re-sampled to the robot's 1 kHz by linear interpolation (the paper's Section 5.4) and the
+joint-velocity controller runs at every 1 ms physics step (``physics_timestep=0.001``). For every
+1 kHz reference the check computes the commanded velocity, acceleration (first difference / 1 ms)
+and jerk (second difference / 1 ms^2) per joint, and reports their maxima against libfranka's
+limits, the share of ticks that violate any, and the task's success. Exit status 1 when a limit
+is violated (0 when none is; 2 for bad input).
+
+``--rate-limit`` passes every 1 kHz reference through :class:`RateLimiter`, a limiter in the spirit
+of libfranka's ``limitRate``: jerk, then acceleration, then velocity clipped to the limits given
+the last command, and reports the success the policy keeps under it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: libfranka ``rate_limiting.h`` (Franka Emika Panda), joints 1-7.
+FRANKA_MAX_JOINT_VELOCITY = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])  # rad/s
+FRANKA_MAX_JOINT_ACCELERATION = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])  # rad/s^2
+FRANKA_MAX_JOINT_JERK = np.array([7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0])  # rad/s^3
+#: libfranka's control period (``kDeltaT``), s: the robot takes a command every 1 ms.
+FRANKA_CONTROL_PERIOD = 1e-3
+USAGE_EXIT = 2
+
+
+@dataclass
+class Limits:
+    """Per-joint command limits (default: the Panda's, from libfranka)."""
+
+    velocity: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_VELOCITY.copy)
+    acceleration: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_ACCELERATION.copy)
+    jerk: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_JERK.copy)
+
+
+class CommandMonitor:
+    """Records a stream of 1 kHz velocity commands: per-joint maxima of |v|, |a|, |j| and violating ticks.
+
+    The stream starts from rest (v = a = 0 before the first command), as a robot at standstill.
+    """
+
+    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, limits: Limits | None = None, n: int = 7) -> None:
+        self.dt = dt
+        self.limits = limits or Limits()
+        self.max_velocity = np.zeros(n)
+        self.max_acceleration = np.zeros(n)
+        self.max_jerk = np.zeros(n)
+        self.ticks = 0
+        self.violating_ticks = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """A new episode: the robot at rest."""
+        self._v = np.zeros_like(self.max_velocity)
+        self._a = np.zeros_like(self.max_velocity)
+
+    def __call__(self, v: np.ndarray) -> np.ndarray:
+        a = (v - self._v) / self.dt
+        j = (a - self._a) / self.dt
+        np.maximum(self.max_velocity, np.abs(v), out=self.max_velocity)
+        np.maximum(self.max_acceleration, np.abs(a), out=self.max_acceleration)
+        np.maximum(self.max_jerk, np.abs(j), out=self.max_jerk)
+        lim = self.limits
+        # a hair of tolerance: a limiter that sits exactly on a limit is not violating it
+        over = (np.abs(v) > lim.velocity * (1 + 1e-9)) | (np.abs(a) > lim.acceleration * (1 + 1e-9)) | (np.abs(j) > lim.jerk * (1 + 1e-9))
+        self.ticks += 1
+        self.violating_ticks += int(over.any())
+        self._v, self._a = v.copy(), a
+        return v
+
+    def report(self) -> dict[str, Any]:
+        lim = self.limits
+        return {
+            "ticks": self.ticks,
+            "violating_ticks": self.violating_ticks,
+            "violating_share": self.violating_ticks / max(self.ticks, 1),
+            "max_velocity": self.max_velocity.tolist(),
+            "max_acceleration": self.max_acceleration.tolist(),
+            "max_jerk": self.max_jerk.tolist(),
+            "velocity_limit": lim.velocity.tolist(),
+            "acceleration_limit": lim.acceleration.tolist(),
+            "jerk_limit": lim.jerk.tolist(),
+            "velocity_ok": bool(np.all(self.max_velocity <= lim.velocity * (1 + 1e-9))),
+            "acceleration_ok": bool(np.all(self.max_acceleration <= lim.acceleration * (1 + 1e-9))),
+            "jerk_ok": bool(np.all(self.max_jerk <= lim.jerk * (1 + 1e-9))),
+        }
+
+
+class RateLimiter:
+    """Clip a 1 kHz velocity command so that jerk, acceleration and velocity stay within the limits.
+
+    Like libfranka's ``limitRate`` for joint velocities: from the last command's velocity and
+    acceleration, the jerk that the new command asks for is clipped, then the acceleration it
+    gives, then the velocity. (libfranka also brakes ahead of the velocity limit; at these
+    speeds the policy stays far below it.)
+    """
+
+    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, limits: Limits | None = None, n: int = 7) -> None:
+        self.dt = dt
+        self.limits = limits or Limits()
+        self._v = np.zeros(n)
+        self._a = np.zeros(n)
+
+    def reset(self) -> None:
+        self._v[:] = 0.0
+        self._a[:] = 0.0
+
+    def _braking_bound(self, room: np.ndarray) -> np.ndarray:
+        j, dt = self.limits.jerk, self.dt
+        return j * (-1.5 * dt + np.sqrt(2.25 * dt * dt + 2.0 * room / j))
+
+    def __call__(self, v_desired: np.ndarray) -> np.ndarray:
+        lim, dt = self.limits, self.dt
+        a_desired = (v_desired - self._v) / dt
+        # the acceleration may not exceed what still lets the jerk limit bring it to zero before the
+        # velocity limit, as libfranka's limitRate brakes ahead: ramping a down by j dt per tick
+        # covers a dt (1 + 2 + ... ) ~ a^2 / (2 j) + 1.5 a dt of velocity, which must fit the room left
+        room_up = np.maximum(lim.velocity - self._v, 0.0)
+        room_down = np.maximum(lim.velocity + self._v, 0.0)
+        hi = np.minimum(lim.acceleration, self._braking_bound(room_up))
+        lo = np.maximum(-lim.acceleration, -self._braking_bound(room_down))
+        a = np.clip(a_desired, lo, hi)
+        a = np.clip(a, self._a - lim.jerk * dt, self._a + lim.jerk * dt)  # jerk has the last word
+        v = np.clip(self._v + a * dt, -lim.velocity, lim.velocity)
+        self._a = (v - self._v) / dt
+        self._v = v
+        return v.copy()
+
+
+def check(
+    policy_spec: str,
+    env_name: str | None = None,
+    env_options: dict | None = None,
+    episodes: int = 20,
+    seed: int = 424242,
+    rate_limit: bool = False,
+) -> dict[str, Any]:
+    """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics."""
+    import robosuite
+    import torch
+
+    import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.policies import load
+
+    torch.set_num_threads(1)
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    policy = load(policy_spec)
+    options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
+    options.update(env_options or {})
+    options["scripted_start"] = 0.0
+    options["physics_timestep"] = FRANKA_CONTROL_PERIOD
+    env_name = env_name or getattr(policy, "env_name", None) or "PandaGraspCube"
+    env = robosuite.make(env_name, robots="Panda", **options)
+    monitor = CommandMonitor()
+    limiter = RateLimiter() if rate_limit else None
+    law = env._law
+
+    def hook(reference: np.ndarray) -> np.ndarray:
+        command = limiter(reference) if limiter is not None else reference
+        return monitor(command)
+
+    results = []
+    try:
+        for i in range(episodes):
+            env.rng = np.random.default_rng(seed + i)
+            env.reset()
+            law = env._law  # rebuilt at every reset
+            law.reference_hook = hook
+            monitor.reset()
+            if limiter is not None:
+                limiter.reset()
+            policy.reset(env)
+            obs = env.state_vector().copy()
+            success = False
+            for _ in range(env.horizon):
+                obs, _, terminated, truncated, info = env.step_vector(policy(obs))
+                success |= bool(info["success"])
+                if terminated or truncated:
+                    break
+            results.append(success)
+    finally:
+        law.reference_hook = None
+        env.close()
+    commands = monitor.report()
+    return {
+        "policy": policy_spec,
+        "env": env_name,
+        "env_options": {k: v for k, v in options.items() if k != "reward"},
+        "episodes": episodes,
+        "seed": seed,
+        "rate_limit": rate_limit,
+        "successes": int(sum(results)),
+        "success_rate": sum(results) / episodes,
+        "commands": commands,
+        "within_limits": commands["velocity_ok"] and commands["acceleration_ok"] and commands["jerk_ok"],
+    }
+
+
+def format_result(result: dict[str, Any]) -> str:
+    c = result["commands"]
+    lines = [
+        f"{result['policy']} on {result['env']} at 1 kHz physics, references re-sampled 250 -> 1000 Hz"
+        + (", rate-limited" if result["rate_limit"] else ""),
+        f"  success        {result['successes']}/{result['episodes']} (seeds {result['seed']}..{result['seed'] + result['episodes'] - 1})",
+        f"  {'joint':<12}" + "".join(f"{j:>10}" for j in range(1, 8)),
+    ]
+    for name, key, limit in (("|v| rad/s", "max_velocity", "velocity_limit"), ("|a| rad/s^2", "max_acceleration", "acceleration_limit"),
+                             ("|j| rad/s^3", "max_jerk", "jerk_limit")):
+        lines.append(f"  {name:<12}" + "".join(f"{v:10.4g}" for v in c[key]))
+        lines.append(f"  {'  limit':<12}" + "".join(f"{v:10.4g}" for v in c[limit]))
+    lines.append(
+        f"  ticks violating a limit: {c['violating_ticks']:,} of {c['ticks']:,} ({100 * c['violating_share']:.1f}%) -> "
+        + ("within Franka's limits" if result["within_limits"] else "VIOLATES Franka's limits")
+    )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.policies import parse_env_options
+
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.deploy_check", description="Check a policy's commands against Franka's limits at 1 kHz.")
+    parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
+    parser.add_argument("--env", help="task name (default: the policy's training env)")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=424242)
+    parser.add_argument("--rate-limit", action="store_true", help="apply a libfranka-style rate limiter to the 1 kHz references")
+    parser.add_argument("--json", help="write the result here")
+    args = parser.parse_args(argv)
+    try:
+        result = check(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.rate_limit)
+    except (FileNotFoundError, ValueError, TypeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return USAGE_EXIT
+    print(format_result(result))
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(result, indent=2) + "\n")
+        os.replace(tmp, path)
+    return 0 if result["within_limits"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

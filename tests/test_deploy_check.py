@@ -1,0 +1,74 @@
+"""The real-robot check: command statistics on known signals, the limiter, and the 1 kHz run."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from rs_panda_grasp.deploy_check import (
+    FRANKA_MAX_JOINT_ACCELERATION,
+    FRANKA_MAX_JOINT_JERK,
+    FRANKA_MAX_JOINT_VELOCITY,
+    CommandMonitor,
+    RateLimiter,
+    main,
+)
+
+
+def test_monitor_reports_a_known_step():
+    monitor = CommandMonitor(dt=1e-3)
+    step = np.zeros(7)
+    step[2] = 0.01  # joint 3 steps to 0.01 rad/s at the 4th tick
+    for k in range(10):
+        monitor(step if k >= 3 else np.zeros(7))
+    r = monitor.report()
+    assert r["max_velocity"][2] == pytest.approx(0.01)
+    assert r["max_acceleration"][2] == pytest.approx(10.0)  # 0.01 rad/s in 1 ms
+    assert r["max_jerk"][2] == pytest.approx(1e4)  # 0 -> 10 rad/s^2 in 1 ms (and back)
+    assert r["max_velocity"][0] == 0.0
+    assert r["ticks"] == 10 and r["violating_ticks"] == 2  # joint 3's jerk limit 5,000 at the step and after
+    assert r["acceleration_ok"] and not r["jerk_ok"]
+
+
+def test_monitor_reports_a_known_ramp():
+    monitor = CommandMonitor(dt=1e-3)
+    for k in range(1, 101):
+        monitor(np.full(7, 0.002 * k))  # 2 rad/s^2 on every joint, from rest
+    r = monitor.report()
+    np.testing.assert_allclose(r["max_velocity"], 0.2)
+    np.testing.assert_allclose(r["max_acceleration"], 2.0)
+    np.testing.assert_allclose(r["max_jerk"], 2000.0)  # only the start of the ramp
+    assert r["violating_ticks"] == 0 and r["velocity_ok"] and r["acceleration_ok"] and r["jerk_ok"]
+
+
+def test_rate_limiter_keeps_every_limit_and_reaches_the_target():
+    limiter, monitor = RateLimiter(dt=1e-3), CommandMonitor(dt=1e-3)
+    target = np.array([1.0, -1.0, 3.0, 0.5, -0.2, 2.0, -3.0])
+    for _ in range(2000):
+        out = monitor(limiter(target))
+    r = monitor.report()
+    assert r["violating_ticks"] == 0
+    assert np.all(np.array(r["max_acceleration"]) <= FRANKA_MAX_JOINT_ACCELERATION + 1e-9)
+    assert np.all(np.array(r["max_jerk"]) <= FRANKA_MAX_JOINT_JERK + 1e-6)
+    np.testing.assert_allclose(out, np.clip(target, -FRANKA_MAX_JOINT_VELOCITY, FRANKA_MAX_JOINT_VELOCITY), atol=1e-6)
+
+
+def test_deploy_check_runs_at_1khz_and_flags_violations(tmp_path, capsys):
+    out = tmp_path / "check.json"
+    rc = main(["scripted", "--episodes", "1", "--env-option", "horizon=120", "--json", str(out)])
+    result = json.loads(out.read_text())
+    assert result["env_options"]["physics_timestep"] == 1e-3
+    assert result["commands"]["ticks"] == 120 * 4  # 250 Hz policy, 1 kHz references
+    assert result["within_limits"] is False and rc == 1  # the scripted grasp's references jump
+    assert "VIOLATES" in capsys.readouterr().out
+    rc = main(["scripted", "--episodes", "1", "--env-option", "horizon=120", "--rate-limit", "--json", str(out)])
+    limited = json.loads(out.read_text())
+    assert rc == 0 and limited["within_limits"] and limited["commands"]["violating_ticks"] == 0
+
+
+def test_deploy_check_bad_input(capsys):
+    assert main(["no/such/policy.onnx"]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["scripted", "--episodes", "0"]) == 2
