@@ -1,0 +1,108 @@
+"""The robust-policy machinery: the four-object scene, the stateless teacher, DAgger pretraining, seeds."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+import numpy as np
+import pytest
+import yaml
+
+from rs_panda_grasp.config import make_stage
+from rs_panda_grasp.curriculum import main as curriculum
+from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES
+from rs_panda_grasp.train import build_model, evaluate, make_vec_env
+
+
+def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it():
+    env = GraspGymEnv("PandaGraspAnyObject", object_xy_range=[0.08, 0.08])
+    model = env.env._mj_model
+    seen = Counter()
+    for seed in range(24):
+        env.reset(seed=seed)
+        e = env.env
+        assert e._mj_model is model  # same compiled model: no XML re-parse
+        seen[e.active_family] += 1
+        body = e.sim.model.body_name2id(e.candidates[e.active_family].root_body)
+        assert e._object_body == body and e._is_object.sum() >= 1
+        assert np.all(model.geom_bodyid[e._is_object] == body)
+        xy = e._mj_data.xpos[body][:2]
+        assert np.all(np.abs(xy - np.array([0.0, -0.1])) <= 0.08 + 1e-6)
+        for family, obj in e.candidates.items():  # the others wait off the table
+            if family != e.active_family:
+                assert e._mj_data.xpos[e.sim.model.body_name2id(obj.root_body)][0] > 1.0
+    assert set(seen) == set(OBJECT_FAMILIES)
+    only = GraspGymEnv("PandaGraspAnyObject", objects=["cylinder"])
+    for seed in range(3):
+        only.reset(seed=seed)
+        assert only.env.active_family == "cylinder"
+    with pytest.raises(ValueError, match="unknown family"):
+        GraspGymEnv("PandaGraspAnyObject", objects=["teapot"])
+
+
+@pytest.mark.parametrize("family", OBJECT_FAMILIES)
+def test_stateless_teacher_lifts_every_object_from_a_randomised_start(family):
+    env = GraspGymEnv("PandaGraspAnyObject", objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)
+    env.reset(seed=3)
+    script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env.env))
+    script.reset(env.env)
+    lifted = False
+    for _ in range(600):
+        _, _, _, _, info = env.step(script())
+        lifted |= info["success"]
+    assert lifted, family
+
+
+def test_stateless_stage_is_a_function_of_the_state():
+    env = GraspGymEnv("PandaGraspCube")
+    env.reset(seed=0)
+    script = ScriptedGrasp(stateless=True)
+    script.reset(env.env)
+    assert script.stage_from_state(np.array([0.0, -0.1, 1.2]), np.array([0.3, -0.1, 0.83])) == "approach"
+    obj = env.env._mj_data.xpos[env.env._object_body].copy()
+    above = obj + np.array([0.0, 0.0, 0.08])
+    assert script.stage_from_state(above, obj) == "descend"
+    assert script.stage_from_state(obj + np.array([0.0, 0.0, 0.01]), obj) == "close"
+
+
+def test_pretrain_clones_the_teacher_sets_statistics_and_fits_the_critic():
+    stage = make_stage(
+        {"env_options": {"horizon": 120, "object_xy_range": [0.02, 0.02]}, "n_envs": 2,
+         "ppo": {"rollout_steps": 120, "batch_size": 60}, "policy": {"pi": [64, 64], "vf": [64, 64]},
+         "pretrain": {"rounds": 2, "episodes_per_round": 3, "epochs": 30, "value_epochs": 30, "log_std": -2.0}}
+    )
+    from rs_panda_grasp.training.pretrain import pretrain
+
+    venv = make_vec_env(stage)
+    model, vecnorm = build_model(stage, venv)
+    before = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]
+    result = pretrain(model, vecnorm, stage.config, log=lambda _: None)
+    venv.close()
+    assert result.env_steps == 2 * 3 * 120 and result.episodes == 6
+    assert result.rounds[0]["actor"] == "script" and result.rounds[1]["actor"].startswith("policy")
+    assert result.rounds[-1]["actor_loss"] < 0.05  # the actor follows the teacher's labels
+    assert vecnorm.obs_rms.count == 720 and np.sum(vecnorm.obs_rms.var > 1e-12) > 30  # set from the data
+    assert float(model.policy.log_std.detach().mean()) == pytest.approx(-2.0)
+    after = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]
+    assert after > before  # the cloned policy approaches the cube; the random one does not
+
+
+def test_seed_and_stages_flags_run_one_stage_under_seed_folder(tmp_path, capsys):
+    cfg = {
+        "run": "seeded",
+        "defaults": {"env_options": {"horizon": 40}, "n_envs": 2, "ppo": {"rollout_steps": 80, "batch_size": 40, "n_epochs": 1},
+                     "checkpoint_every": 80, "log_every": 80, "eval_episodes": 1},
+        "stages": [{"name": "base", "timesteps": 80}, {"name": "later", "start_from": "base", "timesteps": 80}],
+    }
+    path = tmp_path / "seeded.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    runs = tmp_path / "runs"
+    assert curriculum([str(path), "--runs-dir", str(runs), "--seed", "1", "--stages", "base", "--no-progress"]) == 0
+    stage = runs / "seeded" / "seed_1" / "base"
+    assert (stage / "DONE").is_file() and not (runs / "seeded" / "seed_1" / "later").exists()
+    assert yaml.safe_load((stage / "stage.yaml").read_text())["seed"] == 1
+    assert curriculum([str(path), "--runs-dir", str(runs), "--stages", "nope"]) == 2
+    assert "unknown stage" in capsys.readouterr().err
