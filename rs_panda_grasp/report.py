@@ -1,6 +1,6 @@
 """The paper's tables and figures, reproduced from a run directory, each beside the paper's number.
 
-    python -m rs_panda_grasp.report RUN_DIR [--runs-root DIR] [--episodes 10] [--workers 2]
+    python -m rs_panda_grasp.report RUN_DIR [--runs-root DIR] [--episodes 100] [--workers 2]
 
 Writes ``RUN_DIR/REPORT.md`` and PNG figures in ``RUN_DIR/report/``. RUN_DIR is a curriculum
 run (``runs/<run>/<stage>/...``). Stages are recognised by what they train, not by name: the
@@ -33,6 +33,16 @@ PAPER = {
 }
 
 OBJECTS = ["PandaGraspCube", "PandaGraspSmallCube", "PandaGraspCylinder", "PandaGraspScrewdriver"]
+
+#: The robust distribution R (issue 8): object xy uniform in +-8 cm around its nominal spot, 2% joint noise.
+R_OPTIONS: dict[str, Any] = {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02}
+#: Table 1's "nominal spot": a small xy jitter so that a deterministic policy's episodes differ.
+NOMINAL_JITTER: dict[str, Any] = {"object_xy_range": [0.01, 0.01], "joint_noise": 0.0}
+#: Evaluation seeds start here: training draws its episodes from seeds 0-15 (one stream per env),
+#: DAgger from 1,000,000+ and checkpoint selection from stage seed + 20,000.
+REPORT_SEED = 424_242
+#: Options that describe the training distribution, replaced by each cell's own distribution.
+_DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
 
 
 @dataclass
@@ -114,7 +124,7 @@ def _eval(stage: Stage | None, env: str, options: dict, episodes: int, workers: 
 
     if stage is None or stage.final is None:
         return None
-    return evaluate(str(stage.final), env, options, episodes=episodes, seed=10_000, workers=workers, trace=trace)
+    return evaluate(str(stage.final), env, options, episodes=episodes, seed=REPORT_SEED, workers=workers, trace=trace)
 
 
 def _frac(result: dict | None) -> str:
@@ -124,10 +134,27 @@ def _frac(result: dict | None) -> str:
 
 
 def _pct(result: dict | None) -> str:
+    """Success with its 95% interval over *distinct* episodes (one distinct episode: no interval)."""
     if result is None:
         return "missing"
+    distinct = result.get("distinct_episodes", result["episodes"])
+    if distinct == 1:
+        outcome = "succeeds" if result["successes"] else "fails"
+        if result["episodes"] == 1:
+            return f"{outcome} (1 episode)"
+        return f"{outcome} (1 distinct start; {result['episodes']} identical episodes)"
     lo, hi = result["success_rate_ci95"]
-    return f"{100 * result['success_rate']:.0f}% ({100 * lo:.0f}-{100 * hi:.0f})"
+    text = f"{100 * result['success_rate']:.0f}% ({result['successes']}/{result['episodes']}; 95% CI {100 * lo:.0f}-{100 * hi:.0f})"
+    if distinct < result["episodes"]:
+        text += f", only {distinct} distinct"
+    return text
+
+
+def _on(options: dict, distribution: dict) -> dict:
+    """``options`` (horizon, reward...) with the training distribution replaced by ``distribution``."""
+    out = {k: v for k, v in options.items() if k not in _DISTRIBUTION_KEYS}
+    out.update(distribution)
+    return out
 
 
 def _sibling(root: pathlib.Path, key: str, exclude: pathlib.Path) -> Run | None:
@@ -270,32 +297,50 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     lines = [f"# Report: run `{run.name}`", ""]
     lines += ["Stages found: " + ", ".join(f"`{s.name}` ({s.algo}, {s.env}{'' if s.final else ', unfinished'})" for s in run.stages), ""]
     lines += [f"Roles: " + ", ".join(f"{k} = `{v.name}`" for k, v in roles.items()), ""]
-    lines += [f"Every evaluation: {episodes} deterministic episodes, seeds 10000+, success = any step grasped with the object lifted `lift_height` (0.1 m) above rest.", ""]
+    seeds = f"seeds {REPORT_SEED}-{REPORT_SEED + episodes - 1}"
+    lines += [f"Every cell: {episodes} deterministic episodes from q0, {seeds} (no training or selection seed), success = any step "
+              "grasped with the object lifted `lift_height` (0.1 m) above rest. Intervals are 95% Wilson intervals over distinct episodes. "
+              "**R** = object xy uniform in +-8 cm x +-8 cm around its nominal spot and 2% joint noise.", ""]
     # Every evaluation keeps the base stage's horizon and reward weights (so returns compare).
     base_opts = dict((base.config.get("env_options") or {}) if base else {})
     base_opts.pop("scripted_start", None)  # training-only warm starts: evaluate from the task's start
+    base_opts.pop("objects", None)
 
     # Table 1: objects
-    lines += ["## Table 1: objects at fixed positions (base policy)", "", "| object | ours | paper |", "|---|---|---|"]
+    lines += [f"## Table 1: objects (base policy; {episodes} episodes a cell, {seeds})", "",
+              "Nominal: each object at its nominal spot with a uniform +-1 cm xy jitter (so that episodes differ), no joint noise. R: as above.", "",
+              "| object | nominal spot +-1 cm | R | paper (nominal) |", "|---|---|---|---|"]
     if base is None or base.final is None:
         missing.append("base policy (finished base stage)")
     for obj in OBJECTS:
-        result = _eval(base, obj, base_opts, episodes, workers)
-        lines.append(f"| {obj} | {_frac(result)} | {PAPER['table1'][obj]} |")
+        nominal = _eval(base, obj, _on(base_opts, NOMINAL_JITTER), episodes, workers)
+        robust = _eval(base, obj, _on(base_opts, R_OPTIONS), episodes, workers)
+        lines.append(f"| {obj} | {_pct(nominal)} | {_pct(robust)} | {PAPER['table1'][obj]} |")
     lines.append("")
 
     # Table 2: variations
-    lines += ["## Table 2: varied positions (base policy)", "", "| variation | ours | paper |", "|---|---|---|"]
-    noise = _eval(base, "PandaGraspCube", {**base_opts, "joint_noise": 0.02}, episodes, workers)
-    plus = _eval(base, "PandaGraspCube", {**base_opts, "object_offset": [0.0, 0.08]}, episodes, workers)
-    minus = _eval(base, "PandaGraspCube", {**base_opts, "object_offset": [0.0, -0.08]}, episodes, workers)
-    lines.append(f"| robot joint noise 2% | {_pct(noise)} | {PAPER['table2']['robot joint noise 2%']} |")
-    both = None
-    if plus and minus:
-        wins, n = plus["successes"] + minus["successes"], plus["episodes"] + minus["episodes"]
-        both = f"{100 * wins / n:.0f}% ({wins}/{n}: +8 cm {plus['successes']}/{plus['episodes']}, -8 cm {minus['successes']}/{minus['episodes']})"
-    lines.append(f"| cube +-8 cm (sideways) | {both or 'missing'} | {PAPER['table2']['cube +-8 cm']} |")
+    lines += [f"## Table 2: varied starts, nominal cube (base policy; {episodes} episodes a cell, {seeds})", "",
+              "| variation | ours | paper |", "|---|---|---|"]
+    noise = _eval(base, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)
+    sideways = _eval(base, "PandaGraspCube", _on(base_opts, {"object_xy_range": [0.0, 0.08]}), episodes, workers)
+    robust_cube = _eval(base, "PandaGraspCube", _on(base_opts, R_OPTIONS), episodes, workers)
+    lines.append(f"| robot joint noise 2% (cube at its nominal spot) | {_pct(noise)} | {PAPER['table2']['robot joint noise 2%']} |")
+    lines.append(f"| cube uniform in +-8 cm sideways (no joint noise) | {_pct(sideways)} | {PAPER['table2']['cube +-8 cm']} |")
+    lines.append(f"| R: +-8 cm x +-8 cm and 2% joint noise | {_pct(robust_cube)} | - |")
     lines.append("")
+
+    # Further training seeds of the base stage (runs/<run>/seed_<k>/base)
+    others = sorted(p for p in run_dir.glob("seed_*/base") if (p / "stage.yaml").is_file())
+    if others:
+        lines += [f"## Base stage, every training seed ({episodes} episodes a cell, {seeds})", "",
+                  "| training seed | " + " | ".join(f"{o} on R" for o in OBJECTS) + " | cube, 2% noise |", "|---" * (len(OBJECTS) + 2) + "|"]
+        for stage in [base] + [Stage(p.parent.name + "/base", p, yaml.safe_load((p / "stage.yaml").read_text()) or {}) for p in others]:
+            if stage is None:
+                continue
+            cells = [_pct(_eval(stage, obj, _on(base_opts, R_OPTIONS), episodes, workers)) for obj in OBJECTS]
+            cells.append(_pct(_eval(stage, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)))
+            lines.append(f"| {stage.config.get('seed', '?')} (`{stage.name}`) | " + " | ".join(cells) + " |")
+        lines.append("")
 
     # Table 3: adaptation
     lines += ["## Table 3: adaptation by fine-tuning", "", "| variable | base policy | adapted policy | retraining | paper base / adapted / time |", "|---|---|---|---|---|"]
@@ -320,8 +365,19 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     # Fig. 7: joint limits
     lines += ["## Fig. 7: steps with a joint inside the 15% limit band", ""]
     red = roles.get("redundancy")
-    r_base = _eval(base, "PandaGraspCube", base_opts, episodes, workers)
-    r_red = _eval(red, "PandaGraspCube", base_opts, episodes, workers)
+    smooth = roles.get("smoothing")
+    tune_env = base.env if base else "PandaGraspCube"
+    tune_opts = _on(base_opts, R_OPTIONS)
+    r_base = _eval(base, tune_env, tune_opts, episodes, workers)
+    r_red = _eval(red, tune_env, tune_opts, episodes, workers)
+    r_smooth = _eval(smooth, tune_env, tune_opts, episodes, workers)
+    lines += [f"Fine-tuning stages on R ({tune_env}, {episodes} episodes a cell, {seeds}); targets: success >= 95%, "
+              "band <= 2% of steps (redundancy), mean |qddot| and torque smoothness <= 50% of the base's (smoothing).", "",
+              "| policy | success | steps with a joint in the band | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |", "|---|---|---|---|---|"]
+    for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth)):
+        if result:
+            lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
+    lines.append("")
     if r_base and r_red:
         _plot_bars(
             {"base": r_base["joint_limit_step_percent_per_joint"], "redundancy-tuned": r_red["joint_limit_step_percent_per_joint"]},
@@ -336,16 +392,15 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
 
     # Figs. 8-9: smoothing
     lines += ["## Figs. 8-9: joint velocities and torques over an episode", ""]
-    smooth = roles.get("smoothing")
-    t_base = _eval(base, "PandaGraspCube", base_opts, 1, 1, trace=True)
-    t_smooth = _eval(smooth, "PandaGraspCube", base_opts, 1, 1, trace=True)
+    t_base = _eval(base, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
+    t_smooth = _eval(smooth, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
     if t_base and t_smooth:
         traces = {"base": t_base["trace"], "smoothing-tuned": t_smooth["trace"]}
         _plot_traces(traces, "torque", fig_dir / "fig8_torques.png", "commanded torque (N m)", 1 / 250)
         _plot_traces(traces, "joint_velocity", fig_dir / "fig9_joint_velocities.png", "joint velocity (rad/s)", 1 / 250)
         lines += ["![torques](report/fig8_torques.png)", "", "![velocities](report/fig9_joint_velocities.png)", "",
-                  f"Torque smoothness (mean |tau_t - tau_t-1|): base {t_base['torque_smoothness']:.4f}, smoothing-tuned {t_smooth['torque_smoothness']:.4f} N m; "
-                  f"mean |qddot|: {t_base['mean_abs_qacc']:.3f} vs {t_smooth['mean_abs_qacc']:.3f} rad/s^2.", ""]
+                  f"One episode, nominal cube (seed {REPORT_SEED}): torque smoothness (mean |tau_t - tau_t-1|) base {t_base['torque_smoothness']:.4f}, "
+                  f"smoothing-tuned {t_smooth['torque_smoothness']:.4f} N m; mean |qddot| {t_base['mean_abs_qacc']:.3f} vs {t_smooth['mean_abs_qacc']:.3f} rad/s^2.", ""]
     else:
         missing.append("Figs. 8-9 (base and smoothing stages)")
         lines += ["missing: needs finished base and smoothing stages", ""]
@@ -353,10 +408,12 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     # Obstacles
     lines += ["## Obstacle avoidance (Section 5.2.3)", ""]
     obst = roles.get("obstacles")
-    o_base = _eval(base, "PandaGraspObstacles", base_opts, episodes, workers)
-    o_tuned = _eval(obst, "PandaGraspObstacles", base_opts, episodes, workers)
+    o_opts = _on(base_opts, {"joint_noise": 0.02})
+    o_base = _eval(base, "PandaGraspObstacles", o_opts, episodes, workers)
+    o_tuned = _eval(obst, "PandaGraspObstacles", o_opts, episodes, workers)
     if o_base and o_tuned:
-        lines += ["| policy | success | episodes with collision |", "|---|---|---|",
+        lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {seeds}; target: >= 95% success and no episode with a collision.", "",
+                  "| policy | success | episodes with collision |", "|---|---|---|",
                   f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
                   f"| obstacle-tuned | {_pct(o_tuned)} | {o_tuned['episodes_with_collision']}/{o_tuned['episodes']} |", "",
                   "Paper: the base policy lifts but collides; the tuned one lifts without collisions.", ""]
@@ -383,7 +440,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     lines += ["## One-shot training with all penalties (Section 5.3)", ""]
     one = _sibling(root, "one_shot", run_dir)
     if one and one.stages:
-        r_one = _eval(one.stages[-1], "PandaGraspObstacles", base_opts, episodes, workers)
+        r_one = _eval(one.stages[-1], "PandaGraspObstacles", o_opts, episodes, workers)
         r_cur = o_tuned
         if _plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
             lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
@@ -405,7 +462,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.report", description="Write RUN_DIR/REPORT.md.")
     parser.add_argument("run_dir")
     parser.add_argument("--runs-root", help="where sibling runs live (default: RUN_DIR's parent)")
-    parser.add_argument("--episodes", type=int, default=10, help="evaluation episodes per table cell (paper: 10)")
+    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per table cell (paper: 10)")
     parser.add_argument("--workers", type=int)
     args = parser.parse_args(argv)
     try:

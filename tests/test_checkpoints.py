@@ -98,7 +98,9 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
     text = report.read_text()
     for heading in ("Table 1", "Table 2", "Table 3", "Fig. 7", "Figs. 8-9", "Learning curves", "One-shot"):
         assert heading in text
-    assert "| PandaGraspSmallCube | 0/1 | 10/10 |" in text or "| PandaGraspSmallCube | 1/1 | 10/10 |" in text
+    row = next(line for line in text.splitlines() if line.startswith("| PandaGraspSmallCube |"))
+    assert row.endswith("| 10/10 |") and row.count("(1 episode)") == 2  # nominal +-1 cm and R cells
+    assert "| R: +-8 cm x +-8 cm and 2% joint noise |" in text and "seeds 424242-424242" in text
     assert "| cube +10 cm | " in text and "| cube +10 cm | missing" not in text  # the sibling adapt run is used
     assert "| cube +20 cm | missing | missing" in text  # never filled in
     figures = mini_runs / "mini" / "report"
