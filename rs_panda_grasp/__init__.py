@@ -5,8 +5,10 @@ env registry (``robosuite.make("PandaGraspCube", robots="Panda")``) and the matc
 gymnasium ids (``gymnasium.make("rs_panda_grasp/PandaGraspCube-v0")``).
 """
 
+from rs_panda_grasp.console import quiet_robosuite
 from rs_panda_grasp.rendering import choose_gl_backend
 
+quiet_robosuite()  # before robosuite is imported: its start-up notes are filtered (see console.py)
 choose_gl_backend()  # before robosuite/MuJoCo are imported
 
 from rs_panda_grasp import controllers  # noqa: E402,F401  (registers PAPER_JOINT_VELOCITY)

@@ -152,6 +152,8 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.tasks import TASKS
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.bench", description=__doc__.split("\n")[0])
+
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--steps", type=int, default=6000, help="env steps per measurement")
     parser.add_argument("--repeats", type=int, default=3, help="interleaved rounds over the tasks (best kept)")
     parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))

@@ -126,6 +126,7 @@ def profile_ppo(n_envs: int, steps: int) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--env-steps", type=int, default=6000)
     parser.add_argument("--ppo-envs", type=int, nargs="*", default=[8, 16])
     parser.add_argument("--subproc-envs", type=int, nargs="*", default=[])

@@ -97,6 +97,7 @@ def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) ->
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.curriculum", description=__doc__.split("\n\n")[1])
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("config", nargs="?", help="curriculum YAML (see configs/)")
     parser.add_argument("--runs-dir", default="runs", type=Path, help="where runs/<run>/<stage>/ go (default: runs)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

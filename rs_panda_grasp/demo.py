@@ -49,6 +49,7 @@ def rollout_table(env_name: str, policy_spec: str, env_options: dict, every: int
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.demo", description=__doc__.split("\n")[0])
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--env", default="PandaGraspCube")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE")
     parser.add_argument("--policy", default="scripted", help="scripted, random, zero or a checkpoint path")

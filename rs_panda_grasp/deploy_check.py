@@ -234,6 +234,8 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.policies import parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.deploy_check", description="Check a policy's commands against Franka's limits at 1 kHz.")
+
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
     parser.add_argument("--env", help="task name (default: the policy's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")

@@ -224,6 +224,8 @@ def evaluate(
 def _success_line(result: dict) -> str:
     lo, hi = result["success_rate_ci95"]
     n, k = result["distinct_episodes"], result["distinct_successes"]
+    if result["episodes"] == 1:
+        return f"  success            1 episode: {'succeeds' if k else 'fails'}"
     if n == 1:
         outcome = "succeeds" if k else "fails"
         return (f"  success            1 distinct start ({result['episodes']} identical episodes): {outcome}; "
@@ -260,6 +262,8 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.policies import parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
+
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("checkpoint", help="checkpoint path, or scripted / random / zero")
     parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")

@@ -260,6 +260,7 @@ class ExportedPolicy:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.export", description="Export a trained policy (ONNX or TorchScript).")
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("checkpoint", help="stage folder, final/, checkpoints/step_N/ or model.zip")
     parser.add_argument("-o", "--output", required=True, help="policy.onnx or policy.pt (metadata goes to <output>.json)")
     args = parser.parse_args(argv)

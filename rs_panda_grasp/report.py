@@ -460,6 +460,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.report", description="Write RUN_DIR/REPORT.md.")
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("run_dir")
     parser.add_argument("--runs-root", help="where sibling runs live (default: RUN_DIR's parent)")
     parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per table cell (paper: 10)")

@@ -68,6 +68,8 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.tasks import TASKS
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.tasks.gallery", description=__doc__.split("\n")[0])
+
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--docs", default="docs", help="docs folder holding tasks.md and img/")
     args = parser.parse_args(argv)
     docs = pathlib.Path(args.docs)
