@@ -519,10 +519,14 @@ def _checkpoint_problem(path: Path, algo: str) -> str | None:
     return None
 
 
+#: Where the shipped configs live: configs/ beside the package.
+CONFIGS_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+
 def shipped_configs() -> list[Path]:
-    """The configs that come with the repository (configs/*.yaml beside the package)."""
-    folder = Path(__file__).resolve().parent.parent / "configs"
-    return sorted(folder.glob("*.yaml"))
+    """The configs that come with the repository: every configs/**/*.yaml, top folder first, then
+    each subfolder (configs/practical/, configs/table3/, ...) in name order."""
+    return sorted(CONFIGS_DIR.rglob("*.yaml"), key=lambda p: (len(p.relative_to(CONFIGS_DIR).parts), p.relative_to(CONFIGS_DIR).parts))
 
 
 def stage_yaml(stage: Stage) -> str:

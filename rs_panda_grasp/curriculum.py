@@ -20,16 +20,19 @@ from pathlib import Path
 
 import yaml
 
-from rs_panda_grasp.config import STAGE_DEFAULTS, ConfigError, Curriculum, TrainingDiverged, deep_merge, load_config, shipped_configs, stage_yaml
+from rs_panda_grasp.config import CONFIGS_DIR, STAGE_DEFAULTS, ConfigError, Curriculum, TrainingDiverged, deep_merge, load_config, shipped_configs, stage_yaml
 
 USAGE_EXIT = 2
 
 
 def _usage(parser: argparse.ArgumentParser) -> str:
     lines = [parser.format_usage().rstrip(), "", "shipped configs:"]
-    for path in shipped_configs():
+    paths = shipped_configs()
+    names = [path.relative_to(CONFIGS_DIR).as_posix() for path in paths]
+    width = max((len(name) for name in names), default=0)
+    for path, name in zip(paths, names):
         first = next((ln.lstrip("# ").strip() for ln in path.read_text().splitlines() if ln.startswith("#")), "")
-        lines.append(f"  configs/{path.name:<22} {first}")
+        lines.append(f"  configs/{name:<{width}} {first}")
     return "\n".join(lines)
 
 

@@ -48,3 +48,25 @@ def render_error_hint(error: BaseException) -> str:
     else:
         need = f"{backend} failed ({error}); try MUJOCO_GL=egl (apt-get install {EGL_PACKAGES})"
     return f"offscreen rendering unavailable: {need}"
+
+
+def offscreen_problem() -> str | None:
+    """Why this process cannot render offscreen (the :func:`render_error_hint`), or None if it can.
+
+    Makes robosuite's offscreen context on a one-sphere scene and renders a 16 x 16 frame: the
+    same path the tasks, video and the gym env's ``rgb_array`` mode take.
+    """
+    try:
+        from robosuite.utils.binding_utils import MjRenderContextOffscreen, MjSim
+
+        sim = MjSim.from_xml_string(
+            "<mujoco><worldbody><light pos='0 0 1'/><geom type='sphere' size='0.1'/>"
+            "<camera name='probe' pos='0 -1 0' xyaxes='1 0 0 0 0 1'/></worldbody></mujoco>"
+        )
+        MjRenderContextOffscreen(sim, device_id=-1)
+        frame = sim.render(width=16, height=16, camera_name="probe")
+        if frame.shape != (16, 16, 3):
+            raise RuntimeError(f"a 16 x 16 render came back with shape {frame.shape}")
+    except Exception as error:
+        return render_error_hint(error)
+    return None

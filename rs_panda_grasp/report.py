@@ -342,6 +342,12 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
             lines.append(f"| {stage.config.get('seed', '?')} (`{stage.name}`) | " + " | ".join(cells) + " |")
         lines.append("")
 
+    # A Ray sweep's aggregate over seeds (rs_panda_grasp.sweep), when the run has one
+    aggregate = run_dir / "aggregate.md"
+    if aggregate.is_file():
+        body = aggregate.read_text().splitlines()
+        lines += ["## Across training seeds (`python -m rs_panda_grasp.sweep`)", ""] + body[1:] + [""]
+
     # Table 3: adaptation
     lines += ["## Table 3: adaptation by fine-tuning", "", "| variable | base policy | adapted policy | retraining | paper base / adapted / time |", "|---|---|---|---|---|"]
     for key, label in (("offset10", "cube +10 cm"), ("offset20", "cube +20 cm"), ("moving", "cube 100 mm/s")):

@@ -509,6 +509,41 @@ class Checkpointer(BaseCallback):
                     old.unlink()
 
 
+def non_finite_parameters(model: BaseAlgorithm) -> list[str]:
+    """Names of the policy's parameters (actor, critics, log_std, ...) holding NaN or inf; [] if none."""
+    return [name for name, p in model.policy.named_parameters() if not bool(th.isfinite(p).all())]
+
+
+class DivergenceGuard(BaseCallback):
+    """Stops learning at the start of a rollout whose weights are no longer finite.
+
+    It runs before the :class:`Checkpointer` in the callback list, so weights that went NaN in the
+    last update are never saved as a checkpoint; the check is on the parameters themselves, not on
+    the error torch raises when it meets them.
+    """
+
+    def __init__(self, stage_dir: Path) -> None:
+        super().__init__()
+        self.stage_dir = stage_dir
+
+    def _on_rollout_start(self) -> None:
+        if non_finite_parameters(self.model):
+            raise diverged(self.stage_dir, self.model)
+
+    def _on_step(self) -> bool:
+        return True
+
+
+def diverged(stage_dir: Path, model: BaseAlgorithm) -> TrainingDiverged:
+    """The one-line error of a stage whose weights went non-finite."""
+    bad = non_finite_parameters(model)
+    return TrainingDiverged(
+        f"{stage_dir}: training diverged (NaN in the policy: {', '.join(bad[:3])}{', ...' if len(bad) > 3 else ''}) "
+        f"near step {model.num_timesteps:,}; checkpoints before it are kept and rerunning resumes from the latest; "
+        "for the tanh-squashed policy set policy.mean_bound (e.g. 3.0)"
+    )
+
+
 class ProgressBar(BaseCallback):
     """A tqdm bar over the stage's timesteps, with the latest success rate and mean return."""
 
@@ -653,7 +688,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
         curve = LearningCurve(stage_dir / "progress.csv", cfg["log_every"], wall_offset)
         keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]
         checkpointer = Checkpointer(stage_dir, cfg["checkpoint_every"], vecnorm, curve, keep_buffer)
-        callbacks: list[BaseCallback] = [curve, checkpointer]
+        callbacks: list[BaseCallback] = [DivergenceGuard(stage_dir), curve, checkpointer]
         if cfg["scripted_start_final"] is not None:
             start_p = float(cfg["env_options"].get("scripted_start", 0.0))
             callbacks.append(ScriptedStartSchedule(start_p, cfg["scripted_start_final"], cfg["timesteps"]))
@@ -664,17 +699,15 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             try:
                 model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, log_interval=1)
             except KeyboardInterrupt:
-                checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
+                if not non_finite_parameters(model):
+                    checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
                 raise
             except ValueError as exc:
-                if "invalid values" not in str(exc):
+                # e.g. torch refusing a distribution built from NaN weights inside an update; what
+                # makes it a divergence is the weights themselves, whatever the message says
+                if not non_finite_parameters(model):
                     raise
-                # torch refused a NaN distribution: the weights diverged; save nothing from here
-                raise TrainingDiverged(
-                    f"{stage_dir}: training diverged (NaN in the policy) near step {model.num_timesteps:,}; "
-                    "checkpoints before it are kept and rerunning resumes from the latest; for the "
-                    "tanh-squashed policy set policy.mean_bound (e.g. 3.0)"
-                ) from exc
+                raise diverged(stage_dir, model) from exc  # save nothing from here
         wall = curve.wall_seconds if remaining > 0 else wall_offset
         save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg["select"] == "best" else "final"), wall, keep_buffer)
     finally:

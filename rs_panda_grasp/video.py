@@ -40,12 +40,15 @@ def caption(frame: np.ndarray, text: str, ok: bool) -> np.ndarray:
     return out
 
 
+VIDEO_SUFFIXES = (".gif", ".mp4", ".m4v", ".mov", ".mkv")
+
+
 def _writer(path: pathlib.Path, fps: int):
     import imageio.v2 as imageio
 
     if path.suffix.lower() == ".gif":
         return imageio.get_writer(path, mode="I", duration=1000.0 / fps, loop=0)
-    if path.suffix.lower() in (".mp4", ".m4v", ".mov", ".mkv"):
+    if path.suffix.lower() in VIDEO_SUFFIXES:
         return imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8)
     raise ValueError(f"output {path} must end in .mp4 or .gif")
 
@@ -65,18 +68,35 @@ def record(
     show_caption: bool = True,
     max_steps: int | None = None,
 ) -> dict:
-    """Roll out ``policy`` and write every ``frame_skip``-th frame; returns frame count, successes, timing."""
+    """Roll out ``policy`` and write every ``frame_skip``-th frame; returns frame count, successes, timing.
+
+    Arguments (output name, sizes, camera) are checked before an offscreen GL context is made, so
+    their errors need no GL; a context that cannot be made raises ``RuntimeError`` with
+    :func:`~rs_panda_grasp.rendering.render_error_hint`.
+    """
     import robosuite
+    from robosuite.utils import binding_utils
 
     path = pathlib.Path(path)
     if frame_skip < 1 or fps < 1 or width < 16 or height < 16 or episodes < 1:
         raise ValueError("frame_skip, fps and episodes must be >= 1 and width, height >= 16")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() not in VIDEO_SUFFIXES:
+        raise ValueError(f"output {path} must end in .mp4 or .gif")
     options = dict(env_options or {})
-    options.update(has_offscreen_renderer=True, seed=seed)
+    options.update(has_offscreen_renderer=False, seed=seed)
     env = robosuite.make(env_name, robots="Panda", **options)
-    if camera not in env.sim.model.camera_names:
-        raise ValueError(f"unknown camera {camera!r}; cameras: {', '.join(env.sim.model.camera_names)}")
+    try:
+        if camera not in env.sim.model.camera_names:
+            raise ValueError(f"unknown camera {camera!r}; cameras: {', '.join(env.sim.model.camera_names)}")
+        try:  # registers itself with env.sim; every reset then sets it up as robosuite's own would be
+            binding_utils.MjRenderContextOffscreen(env.sim, device_id=env.render_gpu_device_id)
+        except Exception as error:  # no GL context: name the missing package
+            raise RuntimeError(render_error_hint(error)) from error
+        env.has_offscreen_renderer = True
+    except BaseException:
+        env.close()
+        raise
+    path.parent.mkdir(parents=True, exist_ok=True)
     frames, successes, t0 = 0, [], time.perf_counter()
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
     writer = _writer(tmp, fps)

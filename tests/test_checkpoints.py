@@ -16,7 +16,6 @@ from stable_baselines3 import PPO
 from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.evaluate import evaluate, main as evaluate_main
 from rs_panda_grasp.policies import CheckpointPolicy
-from rs_panda_grasp.rendering import available_backends
 from rs_panda_grasp.report import build_report, classify, load_run
 from rs_panda_grasp.video import record
 
@@ -76,6 +75,23 @@ def test_evaluate_json_fields_and_ranges(mini_runs, tmp_path):
     assert [e["return"] for e in again["per_episode"]] == pytest.approx([e["return"] for e in result["per_episode"]])
 
 
+RANDOMISED = {"horizon": 60, "object_xy_range": [0.05, 0.05], "joint_noise": 0.02}
+
+
+def test_checkpoint_evaluation_on_a_randomised_env_depends_on_the_seeds_not_the_workers(mini_runs):
+    policy = str(mini_runs / "mini" / "base")
+    one = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=7, workers=1)
+    two = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=7, workers=2)
+    assert one["workers"] == 1 and two["workers"] == 2
+    assert [e["seed"] for e in one["per_episode"]] == [7, 8, 9, 10]
+    assert one["per_episode"] == two["per_episode"]  # every metric of every episode, exactly
+    assert one["distinct_starts"] == 4  # object and joints drawn anew per episode
+    other = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=8, workers=2)
+    assert other["per_episode"][:3] == one["per_episode"][1:]  # episode i is a function of seed + i alone
+    assert other["per_episode"][3]["start"] not in {e["start"] for e in one["per_episode"]}
+    assert other["per_episode"][3]["return"] not in {e["return"] for e in one["per_episode"]}
+
+
 def test_mismatched_or_incomplete_checkpoints_are_clear_errors(mini_runs, tmp_path, capsys):
     stage = tmp_path / "stage"
     shutil.copytree(mini_runs / "mini" / "base", stage)
@@ -112,8 +128,7 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
     assert not any("Fig. 7" in m for m in missing)
 
 
-@pytest.mark.skipif(not available_backends(), reason="no EGL/OSMesa library")
-def test_video_of_a_checkpoint(mini_runs, tmp_path):
+def test_video_of_a_checkpoint(offscreen_gl, mini_runs, tmp_path):
     policy = CheckpointPolicy(mini_runs / "mini" / "smoothing")
     out = tmp_path / "policy.mp4"
     result = record(policy.env_name, policy, out, policy.env_options, width=128, height=96, frame_skip=4)

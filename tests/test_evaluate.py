@@ -2,9 +2,10 @@
 
 import json
 
+import numpy as np
 import pytest
 
-from rs_panda_grasp.evaluate import main, summarise, wilson_interval
+from rs_panda_grasp.evaluate import evaluate, main, summarise, wilson_interval
 
 
 def test_wilson_interval_bounds():
@@ -50,3 +51,40 @@ def test_summarise_aggregates():
 def test_bad_checkpoint_is_a_clear_error(tmp_path, capsys):
     assert main([str(tmp_path / "missing.zip")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+RANDOMISED = {"horizon": 40, "object_xy_range": [0.05, 0.05], "joint_noise": 0.02}
+
+
+@pytest.mark.parametrize("policy", ["random", "scripted"])
+def test_randomised_evaluation_depends_on_the_seeds_not_the_workers(policy):
+    one = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=3, workers=1)
+    two = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=3, workers=2)
+    assert one["workers"] == 1 and two["workers"] == 2
+    assert one["per_episode"] == two["per_episode"]  # every metric of every episode, exactly
+    assert one["distinct_starts"] == 4 and one["distinct_episodes"] == 4
+    other = evaluate(policy, "PandaGraspCube", RANDOMISED, episodes=4, seed=4, workers=1)
+    assert other["per_episode"][:3] == one["per_episode"][1:]  # episode i is a function of seed + i alone
+    new = other["per_episode"][3]
+    assert new["start"] not in {e["start"] for e in one["per_episode"]}
+    assert new["return"] not in {e["return"] for e in one["per_episode"]}
+
+
+def test_random_policy_is_seeded_per_episode():
+    """Its actions are a function of the episode's seed, not of how many episodes the process ran."""
+    import robosuite
+
+    from rs_panda_grasp.evaluate import run_episode
+    from rs_panda_grasp.policies import RandomPolicy
+
+    env = robosuite.make("PandaGraspCube", robots="Panda", horizon=10)
+    policy = RandomPolicy()
+    first = run_episode(env, policy, seed=5, trace=True)
+    run_episode(env, policy, seed=6)
+    again = run_episode(env, policy, seed=5, trace=True)
+    fresh = run_episode(env, RandomPolicy(), seed=5, trace=True)
+    other = run_episode(env, RandomPolicy(), seed=6, trace=True)
+    env.close()
+    for episode in (again, fresh):
+        np.testing.assert_array_equal(episode["trace"]["torque"], first["trace"]["torque"])
+    assert not np.array_equal(other["trace"]["torque"], first["trace"]["torque"])

@@ -16,8 +16,9 @@ def _geom(env, name):
 
 
 @pytest.mark.parametrize("name", list(TASKS))
-def test_each_task_builds_resets_steps_and_renders(name):
-    env = robosuite.make(name, robots="Panda", has_offscreen_renderer=True)
+def test_each_task_builds_resets_and_steps(name):
+    """Needs no GL: runs (and must pass) on a machine without an offscreen context."""
+    env = robosuite.make(name, robots="Panda")
     try:
         assert isinstance(env, PandaGraspEnv) and env.description
         env.reset()
@@ -28,14 +29,47 @@ def test_each_task_builds_resets_steps_and_renders(name):
             assert not info["sim_unstable"]
         obs_dict, *_ = env.step(np.zeros(8))
         assert obs_dict["robot0_proprio-state"].shape == (36,) and obs_dict["object-state"].shape == (10,)
-        frame = env.sim.render(width=64, height=48, camera_name="frontview")
-        assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
-        assert frame.std() > 5, "a blank frame"
     finally:
         env.close()
     genv = gym.make(f"rs_panda_grasp/{name}-v0")
     assert genv.observation_space.shape == (46,)
     genv.close()
+
+
+@pytest.mark.parametrize("name", list(TASKS))
+def test_each_task_renders(offscreen_gl, name):
+    """Like the video tests: without GL this fails with the render hint (offscreen_gl), never skips."""
+    env = robosuite.make(name, robots="Panda", has_offscreen_renderer=True)
+    try:
+        env.reset()
+        frame = env.sim.render(width=64, height=48, camera_name="frontview")
+        assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
+        assert frame.std() > 5, "a blank frame"
+    finally:
+        env.close()
+
+
+def test_gym_env_rgb_array_render_returns_the_frame(offscreen_gl):
+    env = gym.make("rs_panda_grasp/PandaGraspCube-v0", render_mode="rgb_array", render_width=80, render_height=60, horizon=40)
+    env.reset(seed=0)
+    first = env.render()
+    assert isinstance(first, np.ndarray) and first.shape == (60, 80, 3) and first.dtype == np.uint8
+    assert first.flags["C_CONTIGUOUS"] and first.std() > 5, "a blank frame"
+    task = env.unwrapped.env
+    raw = task.sim.render(width=80, height=60, camera_name="frontview")
+    np.testing.assert_array_equal(first, raw[::-1])  # MuJoCo's bottom-up rows, turned upright
+    # the frame shows the current state: drive the arm (scripted grasp) and the picture changes
+    script = ScriptedGrasp()
+    script.reset(task)
+    for _ in range(40):
+        env.step(script())
+    moved = env.render()
+    assert np.abs(moved.astype(float) - first.astype(float)).mean() > 0.5
+    env.close()
+    plain = gym.make("rs_panda_grasp/PandaGraspCube-v0", horizon=40)
+    plain.reset(seed=0)
+    assert plain.render() is None and plain.unwrapped.env.sim._render_context_offscreen is None  # no GL asked for
+    plain.close()
 
 
 def test_object_dimensions_in_the_compiled_models(make_env):
