@@ -71,6 +71,7 @@ def distinct_episodes(episodes: list[dict]) -> list[dict]:
 
 def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
     """One evaluation episode on the lean path; returns its metrics (and traces if asked)."""
+    env.rng = np.random.default_rng(seed)
     env.reset()
     start = start_fingerprint(env)
     policy.reset(env)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -122,18 +123,36 @@ def test_invalid_yaml_and_wrong_top_level_type(tmp_path):
         load_config(write(tmp_path, {"stages": {"name": "a"}}))
 
 
+CONFIGS = REPO / "configs"
+
+
+def _name(path: Path) -> str:
+    """A shipped config by its path under configs/, without .yaml: 'full', 'practical/one_shot'."""
+    return path.relative_to(CONFIGS).with_suffix("").as_posix()
+
+
+def test_shipped_configs_include_every_subfolder():
+    names = [_name(p) for p in shipped_configs()]
+    on_disk = sorted(_name(p) for p in CONFIGS.rglob("*.yaml"))
+    assert sorted(names) == on_disk and len(names) == len(set(names))
+    assert {"full", "quick", "one_shot", "adapt_offset10", "adapt_offset20", "adapt_moving", "sac_base", "recommended"} <= set(names)
+    assert {"practical/practical_anneal", "practical/one_shot", "practical/adapt_offset10", "table3/recommended_offset10"} <= set(names)
+
+
 def test_no_argument_prints_usage_and_every_shipped_config(capsys):
     assert main([]) == 2
     out = capsys.readouterr().out
     assert out.startswith("usage: python -m rs_panda_grasp.curriculum")
-    names = [p.name for p in shipped_configs()]
-    assert {"full.yaml", "quick.yaml", "one_shot.yaml", "adapt_offset10.yaml", "adapt_offset20.yaml", "adapt_moving.yaml", "sac_base.yaml"} <= set(names)
-    for name in names:
-        assert f"configs/{name}" in out
+    listed = [line.split()[0] for line in out.split("shipped configs:\n", 1)[1].splitlines()]
+    assert listed == [f"configs/{_name(p)}.yaml" for p in shipped_configs()]
+    assert "configs/practical/adapt_offset10.yaml" in listed and "configs/adapt_offset10.yaml" in listed
+    assert "configs/table3/recommended_moving.yaml" in listed
+    for line in out.split("shipped configs:\n", 1)[1].splitlines():
+        assert len(line.split(None, 1)) == 2, f"no description: {line!r}"  # each file's first comment line
 
 
 def test_shipped_configs_match_the_paper_schedule():
-    configs = {p.stem: load_config(p, check_envs=False, check_checkpoints=False) for p in shipped_configs()}
+    configs = {_name(p): load_config(p, check_envs=False, check_checkpoints=False) for p in shipped_configs()}
     full, quick = configs["full"], configs["quick"]
     assert [(s.name, s.config["timesteps"], s.start_stage) for s in full.stages] == [
         ("base", 10_000_000, None),
@@ -161,7 +180,62 @@ def test_shipped_configs_match_the_paper_schedule():
     assert configs["adapt_moving"].stages[0].config["env"] == "PandaGraspMovingCube"
 
 
-def test_shipped_configs_build_their_envs():
-    """Every env and option in the shipped configs is accepted by the task constructors."""
+def _checkpoint_starts(path: Path) -> list[str]:
+    """The start_from values of a config that are checkpoint paths rather than its own earlier stages."""
+    raw = yaml.safe_load(path.read_text())
+    names, starts = set(), []
+    for stage in raw["stages"]:
+        start = stage.get("start_from", (raw.get("defaults") or {}).get("start_from"))
+        if start is not None and start not in names:
+            starts.append(start)
+        names.add(stage["name"])
+    return starts
+
+
+def _produced_by_shipped_config(start: str) -> bool:
+    """Whether ``runs/<run>/<stage>`` is a stage that one of the shipped configs trains."""
+    parts = Path(start).parts
+    if len(parts) != 3 or parts[0] != "runs":
+        return False
     for path in shipped_configs():
-        load_config(path, check_envs=True, check_checkpoints=False)
+        cur = load_config(path, check_envs=False, check_checkpoints=False)
+        if cur.run == parts[1] and parts[2] in [s.name for s in cur.stages]:
+            return True
+    return False
+
+
+@pytest.mark.parametrize("path", shipped_configs(), ids=_name)
+def test_every_shipped_config_loads_and_builds_its_envs(path):
+    """Every shipped config, configs/practical/ and configs/table3/ included, validates as the CLI
+    does and each of its distinct envs builds, resets and steps on the training path.
+
+    Configs whose start_from names a checkpoint of another run (adapt_*: runs/full/base;
+    practical/adapt_*: runs/practical_anneal/base; table3/*: runs/recommended/base) are loaded
+    with check_checkpoints=False, because that checkpoint exists only once the other config has
+    been trained; instead the path must be a stage that a shipped config trains. Every other
+    config is loaded with the checkpoint check on.
+    """
+    from rs_panda_grasp.train import make_env
+
+    starts = _checkpoint_starts(path)
+    for start in starts:
+        assert _produced_by_shipped_config(start), f"{_name(path)}: start_from {start!r} is no shipped config's stage"
+    cur = load_config(path, check_envs=True, check_checkpoints=not starts)
+    assert cur.stages and all(s.config["timesteps"] > 0 for s in cur.stages)
+    built = set()
+    for stage in cur.stages:
+        env_name, options = stage.config["env"], stage.config["env_options"]
+        key = yaml.safe_dump([env_name, options])
+        if key in built:
+            continue
+        built.add(key)
+        env = make_env(env_name, options)
+        try:
+            obs, _ = env.reset(seed=0)
+            assert obs.shape == (46,) and np.isfinite(obs).all()
+            obs, reward, terminated, truncated, _ = env.step(np.zeros(8))
+            assert obs.shape == (46,) and np.isfinite(obs).all() and np.isfinite(reward)
+            assert not terminated and not truncated
+            assert env.unwrapped.env.horizon == options.get("horizon", 600)
+        finally:
+            env.close()
