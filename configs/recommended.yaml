@@ -15,6 +15,10 @@
 #     returns up to ~500; not ablated here;
 #   * PPO learning_rate 1e-4, ent_coef 0, target_kl 0.03 (Table 4: 3e-4, 1e-4, none): a fine-tuning of a
 #     policy that already works, so updates are kept small; not ablated here;
+#   * policy squash: env (train.py TanhActions): the paper's tanh-squashed Gaussian, with the pre-tanh
+#     sample stored and squashed on the way to the env, so PPO's ratio needs no atanh: with SB3's
+#     squashed distribution a first run of this config, whose cloned gripper mean had run to 38,
+#     overflowed (approx_kl inf) at its first update and lost every lift within 100k steps;
 #   * lift_height reward 2.0 (ours, as in practical_anneal): the paper pays nothing between grasping and
 #     the 0.1 m success height.
 # Everything else (controller, gains, 46-dim state, Eq. 1-7 terms, 600-step episodes, gamma, lambda,
@@ -28,7 +32,7 @@ defaults:
     joint_noise: 0.02
     reward: {lift_height: 2.0}
   n_envs: 16
-  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5}
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
   ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
   checkpoint_every: 250000
   eval_episodes: 40

@@ -23,6 +23,11 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         normalize: {obs: true, reward: false, clip_obs: 10.0}
         policy: {pi: [64, 64], vf: [128, 128], qf: [128, 128], activation: relu, squash: true,
                  mean_bound: null, log_std_init: 0.0, ortho_init: true}   # mean_bound: see train.py
+                                    # squash (PPO): true = tanh-squashed Gaussian, log-probs of stored
+                                    #   actions through atanh (SB3's squashed distribution); "env" = the
+                                    #   same policy with the pre-tanh sample stored and tanh applied on the
+                                    #   way to the env (exact PPO ratio, no atanh; see TanhActions);
+                                    #   false = SB3's clipped Gaussian
         ppo: {...}                  # see PPO_DEFAULTS
         pretrain: {rounds: 0, ...}  # see PRETRAIN_DEFAULTS: clone the scripted grasp before PPO
         sac: {...}                  # see SAC_DEFAULTS
@@ -153,6 +158,12 @@ STAGE_DEFAULTS: dict[str, Any] = {
 }
 
 
+def squash_mode(policy: dict[str, Any]) -> str:
+    """``"atanh"`` (squash: true), ``"env"`` (squash: env) or ``"none"`` (squash: false)."""
+    squash = policy.get("squash", True)
+    return "env" if squash == "env" else ("atanh" if squash else "none")
+
+
 class ConfigError(Exception):
     """A config problem, already phrased as one line ``file: key: problem``."""
 
@@ -266,7 +277,7 @@ POLICY_SCHEMA = {
     "vf": _layers,
     "qf": _layers,
     "activation": _choice(ACTIVATIONS),
-    "squash": _bool,
+    "squash": lambda v: None if v is True or v is False or v == "env" else "true, false or 'env'",
     "mean_bound": _optional(_float(0.0, exclusive=True)),
     "log_std_init": _float(),
     "ortho_init": _bool,

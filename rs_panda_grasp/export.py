@@ -108,7 +108,9 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
     if algo == "sac":
         actor, squash = _SACActorMean(model.actor), True
     else:
-        actor, squash = _PPOActorMean(model.policy), bool(stage_config.get("policy", {}).get("squash", True))
+        from rs_panda_grasp.config import squash_mode
+
+        actor, squash = _PPOActorMean(model.policy), squash_mode(stage_config.get("policy") or {}) != "none"
     rms = vecnorm.obs_rms
     module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash).eval()
     return module, metadata(ckpt.directory, stage_config)

@@ -88,6 +88,9 @@ class CheckpointPolicy:
                 "observations and cannot be evaluated without their statistics"
             )
         self.name = str(self.path)
+        from rs_panda_grasp.train import tanh_in_env
+
+        self.tanh = tanh_in_env(self.stage_config)  # the policy acts in pre-tanh space (squash: env)
 
     def reset(self, env: PandaGraspEnv) -> None:
         pass
@@ -95,7 +98,8 @@ class CheckpointPolicy:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         normed = self.normalizer.normalize_obs(obs[None, :].astype(np.float32))
         action, _ = self.model.predict(normed, deterministic=True)
-        return np.asarray(action, dtype=np.float64).reshape(-1)
+        action = np.asarray(action, dtype=np.float64).reshape(-1)
+        return np.tanh(action) if self.tanh else action
 
     @property
     def env_name(self) -> str | None:

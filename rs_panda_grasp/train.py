@@ -51,7 +51,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv,
 from torch import nn
 from tqdm import tqdm
 
-from rs_panda_grasp.config import Stage, TrainingDiverged, stage_yaml
+from rs_panda_grasp.config import Stage, TrainingDiverged, squash_mode, stage_yaml
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.rewards import TERM_NAMES
 
@@ -137,6 +137,32 @@ class TanhGaussianActorCriticPolicy(ActorCriticPolicy):
         return {**super()._get_constructor_parameters(), "mean_bound": self.mean_bound}
 
 
+class TanhActions(gym.ActionWrapper):
+    """The tanh squash on the way to the env: the agent acts in pre-tanh space, the task gets tanh(u).
+
+    Why (policy ``squash: env``): for a = tanh(u), u ~ N(m, s), log pi(a) = log N(u; m, s) - sum
+    log(1 - tanh(u)^2), and the second term depends on the sample only, so PPO's ratio
+    pi_new(a) / pi_old(a) equals N(u; m_new, s_new) / N(u; m_old, s_old) exactly. Storing u in the
+    rollout (SB3's plain Gaussian policy, action space unbounded) and squashing here computes that
+    ratio with no atanh. SB3's squashed distribution instead stores a = tanh(u) in float32 and
+    recovers u by atanh: once the mean runs into saturation (the gripper's closing reward pays for
+    a -> 1) samples round to exactly +-1, atanh is capped near 8.3 far from the true u, and the
+    ratio overflows (measured: approx_kl inf at the first update of a run whose gripper mean was
+    38; earlier fine-tuning runs went NaN). Only the entropy bonus differs: the Gaussian's.
+    """
+
+    #: SB3 needs a finite Box; tanh is 1 to float precision long before it (tanh(10) = 1 - 4e-9).
+    PRE_TANH_BOUND = 100.0
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        shape = env.action_space.shape
+        self.action_space = gym.spaces.Box(-self.PRE_TANH_BOUND, self.PRE_TANH_BOUND, shape=shape, dtype=np.float32)
+
+    def action(self, action):
+        return np.tanh(np.asarray(action, dtype=np.float64))
+
+
 # ---------------------------------------------------------------------------- envs
 
 
@@ -190,15 +216,24 @@ class EpisodeStats(gym.Wrapper):
         return obs, reward, terminated, truncated, {"episode": episode, "episode_stats": episode_stats}
 
 
-def make_env(task: str, options: Mapping[str, Any]) -> gym.Env:
-    """One task env with episode statistics (no gymnasium checker wrappers: they cost ~15% per step)."""
-    return EpisodeStats(GraspGymEnv(task=task, **options))
+def make_env(task: str, options: Mapping[str, Any], tanh_actions: bool = False) -> gym.Env:
+    """One task env with episode statistics (no gymnasium checker wrappers: they cost ~15% per step).
+
+    ``tanh_actions``: the agent acts in pre-tanh space (policy ``squash: env``, :class:`TanhActions`).
+    """
+    env = EpisodeStats(GraspGymEnv(task=task, **options))
+    return TanhActions(env) if tanh_actions else env
+
+
+def tanh_in_env(stage_config: Mapping[str, Any]) -> bool:
+    """Whether the stage's policy acts in pre-tanh space (PPO with ``policy.squash: env``)."""
+    return stage_config.get("algo", "ppo") == "ppo" and squash_mode(stage_config.get("policy") or {}) == "env"
 
 
 def make_vec_env(stage: Stage) -> VecEnv:
     """The stage's ``n_envs`` copies of its env, in one process (dummy) or one worker each (subproc)."""
     cfg = stage.config
-    factories = [partial(make_env, cfg["env"], cfg["env_options"]) for _ in range(cfg["n_envs"])]
+    factories = [partial(make_env, cfg["env"], cfg["env_options"], tanh_in_env(cfg)) for _ in range(cfg["n_envs"])]
     if cfg["vec_env"] == "subproc":
         return SubprocVecEnv(factories)
     return DummyVecEnv(factories)
@@ -232,7 +267,7 @@ def algo_kwargs(stage: Stage) -> dict[str, Any]:
             "log_std_init": pol["log_std_init"],
             "ortho_init": pol["ortho_init"],
         }
-        if pol["squash"]:
+        if squash_mode(pol) == "atanh":
             policy = TanhGaussianActorCriticPolicy
             if pol["mean_bound"] is not None:
                 policy_kwargs["mean_bound"] = pol["mean_bound"]
@@ -583,7 +618,7 @@ def evaluate(model: BaseAlgorithm, vecnorm: VecNormalize | None, stage_config: M
 
     Always from the task's own start state: a training-only ``scripted_start`` is switched off.
     """
-    env = make_env(stage_config["env"], {**stage_config["env_options"], "scripted_start": 0.0})
+    env = make_env(stage_config["env"], {**stage_config["env_options"], "scripted_start": 0.0}, tanh_in_env(stage_config))
     results = []
     try:
         for episode in range(episodes):

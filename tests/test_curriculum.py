@@ -1,10 +1,14 @@
-"""The curriculum runner end to end on tiny stages: outputs, warm start, skip, resume after kill -9, SAC."""
+"""The curriculum runner end to end on tiny stages: outputs, warm start, skip, resume after kill -9
+and Ctrl-C (weights, optimizer, statistics, SAC's replay buffer), the scripted-start schedule, NaN."""
 
 from __future__ import annotations
 
+import copy
 import csv
 import json
+import math
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -15,10 +19,24 @@ import numpy as np
 import pytest
 import torch as th
 import yaml
+from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.save_util import load_from_zip_file
 
+import rs_panda_grasp.train as train_module
 from rs_panda_grasp.config import load_config, make_stage
 from rs_panda_grasp.curriculum import main
-from rs_panda_grasp.train import CSV_COLUMNS, CheckpointError, TanhGaussianActorCriticPolicy, build_model, load_policy, make_vec_env, resolve_checkpoint
+from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.train import (
+    CSV_COLUMNS,
+    CheckpointError,
+    TanhGaussianActorCriticPolicy,
+    build_model,
+    load_policy,
+    make_vec_env,
+    resolve_checkpoint,
+    scripted_start_probability,
+    train_until_final,
+)
 
 TINY = {
     "run": "tiny",
@@ -42,6 +60,107 @@ def write_config(folder: Path, config: dict) -> Path:
     path = folder / f"{config['run']}.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
+
+
+def assert_same(a, b, where: str = "") -> None:
+    """Nested state (state dicts, optimizer states, lists, numbers) equal exactly, tensors bit for bit."""
+    if isinstance(a, th.Tensor):
+        assert isinstance(b, th.Tensor) and a.shape == b.shape and th.equal(a.cpu(), b.cpu()), where
+    elif isinstance(a, np.ndarray):
+        assert np.array_equal(a, b), where
+    elif isinstance(a, dict):
+        assert set(a) == set(b), f"{where}: keys {sorted(map(str, a))} != {sorted(map(str, b))}"
+        for key in a:
+            assert_same(a[key], b[key], f"{where}.{key}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, f"{where}[{i}]")
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+def snapshot(model) -> dict:
+    """What a resumed model must carry, copied: every saved state dict (policy and value or Q networks,
+    each optimizer with its moments), learned variables (SAC's log_ent_coef), the step count, the
+    VecNormalize statistics and (SAC) the replay buffer."""
+    vecnorm = model.get_vec_normalize_env()
+    state = {
+        "params": copy.deepcopy(model.get_parameters()),
+        "num_timesteps": model.num_timesteps,
+        "obs_rms": (vecnorm.obs_rms.mean.copy(), vecnorm.obs_rms.var.copy(), vecnorm.obs_rms.count),
+        "ret_rms": (vecnorm.ret_rms.mean.copy(), vecnorm.ret_rms.var.copy(), vecnorm.ret_rms.count),
+    }
+    if hasattr(model, "log_ent_coef"):
+        state["log_ent_coef"] = model.log_ent_coef.detach().clone()
+    if getattr(model, "replay_buffer", None) is not None:
+        state["replay_buffer"] = copy.deepcopy(model.replay_buffer)
+    return state
+
+
+def assert_resumed_from(state: dict, checkpoint: Path) -> None:
+    """The snapshot of a resumed model equals what ``checkpoint``'s files hold, read independently."""
+    _, params, variables = load_from_zip_file(checkpoint / "model.zip")
+    assert_same(state["params"], params, "model.zip")
+    for name, optimizer in params.items():
+        if name.endswith("optimizer"):
+            assert optimizer["state"], f"{name}: no moments saved"  # Adam's exp_avg, exp_avg_sq, step
+    assert state["num_timesteps"] == json.loads((checkpoint / "checkpoint.json").read_text())["num_timesteps"]
+    with open(checkpoint / "vecnormalize.pkl", "rb") as fh:
+        saved = pickle.load(fh)
+    assert saved.obs_rms.count > 0
+    assert_same(state["obs_rms"], (saved.obs_rms.mean, saved.obs_rms.var, saved.obs_rms.count), "obs_rms")
+    assert_same(state["ret_rms"], (saved.ret_rms.mean, saved.ret_rms.var, saved.ret_rms.count), "ret_rms")
+    if "log_ent_coef" in state:
+        assert_same(state["log_ent_coef"], variables["log_ent_coef"], "log_ent_coef")
+    if (checkpoint / "replay_buffer.pkl").is_file():
+        with open(checkpoint / "replay_buffer.pkl", "rb") as fh:
+            buffer = pickle.load(fh)
+        resumed = state["replay_buffer"]
+        assert buffer.pos > 0 or buffer.full
+        assert (resumed.pos, resumed.full, resumed.buffer_size) == (buffer.pos, buffer.full, buffer.buffer_size)
+        for field in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
+            assert np.array_equal(getattr(resumed, field), getattr(buffer, field)), field
+
+
+class StopAfterResume(Exception):
+    """Raised by :func:`capture_learn` to end a rerun once its resumed state is recorded."""
+
+
+@pytest.fixture
+def capture_learn(monkeypatch):
+    """Record the model's state each time ``learn`` starts (i.e. as resumed or built), optionally stop there."""
+    seen: list[dict] = []
+
+    def install(algorithm, stop: bool = False) -> list[dict]:
+        real = algorithm.learn
+
+        def learn(self, *args, **kwargs):
+            seen.append(snapshot(self))
+            if stop:
+                raise StopAfterResume
+            return real(self, *args, **kwargs)
+
+        monkeypatch.setattr(algorithm, "learn", learn)
+        return seen
+
+    return install
+
+
+def wait_for(predicate, proc: subprocess.Popen, what: str, timeout: float = 900.0) -> None:
+    """Poll the files ``predicate`` looks at until it holds; fail if ``proc`` ends first.
+
+    The bound is generous on purpose (a loaded 2-core machine runs these stages many times slower
+    than an idle one): the test waits on what the run writes, never on a guess of how long it takes.
+    """
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if proc.poll() is not None:
+            pytest.fail(f"the run ended (status {proc.returncode}) before {what}:\n{proc.communicate()[0]}")
+        if time.monotonic() > deadline:
+            proc.kill()
+            pytest.fail(f"no {what} after {timeout:.0f} s:\n{proc.communicate()[0]}")
+        time.sleep(0.05)
 
 
 @pytest.fixture(scope="module")
@@ -101,9 +220,35 @@ def test_warm_start_begins_from_exactly_the_previous_weights(tiny_run):
     assert np.array_equal(vecnorm.obs_rms.mean, prev_norm.obs_rms.mean)
     assert np.array_equal(vecnorm.obs_rms.var, prev_norm.obs_rms.var) and vecnorm.obs_rms.count == prev_norm.obs_rms.count
     assert model.seed == 3 and model.num_timesteps == 0  # this stage's settings and its own step count
+    # the optimizer's moments come along too (build_model's docstring): exactly base's saved Adam state
+    _, saved, _ = load_from_zip_file(run / "base" / "final" / "model.zip")
+    assert saved["policy.optimizer"]["state"] and not scratch.policy.optimizer.state_dict()["state"]
+    assert_same(model.policy.optimizer.state_dict(), saved["policy.optimizer"], "policy.optimizer")
     # ...and the stage then trained on from there: its final weights moved away from them.
     after, _, _ = load_policy(run / "penalised")
     assert any(not th.equal(before[k], v) for k, v in after.policy.state_dict().items())
+
+
+def test_warm_start_keeps_the_moments_but_learns_at_this_stages_rate(tiny_run):
+    """Hyperparameters come from the new stage even though the optimizer state (with the old stage's
+    learning rate in its param_groups) is loaded: SB3 sets each update's rate from the model's schedule."""
+    config, _, run = tiny_run
+    stage = load_config(config).stages[1]
+    stage.config["ppo"]["learning_rate"] = 1.0e-5  # base learned at 3e-4
+    venv = make_vec_env(stage)
+    try:
+        model, _ = build_model(stage, venv, resolve_checkpoint(run / "base" / "final"))
+    finally:
+        venv.close()
+    _, saved, _ = load_from_zip_file(run / "base" / "final" / "model.zip")
+    moments = copy.deepcopy(model.policy.optimizer.state_dict()["state"])
+    assert_same(moments, saved["policy.optimizer"]["state"], "moments")
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    model._update_learning_rate(model.policy.optimizer)  # what PPO.train does first
+    assert [g["lr"] for g in model.policy.optimizer.param_groups] == [1.0e-5]
+    assert_same(model.policy.optimizer.state_dict()["state"], moments, "moments after the rate update")
 
 
 def test_rerun_skips_finished_stages_and_refuses_changed_config(tiny_run, tmp_path, capsys):
@@ -180,15 +325,7 @@ def test_mean_bound_keeps_the_pre_tanh_mean_bounded_and_survives_save_load(tmp_p
 
     assert PPO.load(tmp_path / "m.zip").policy.mean_bound == 2.0
 
-def _wait_for(predicate, timeout: float, proc: subprocess.Popen) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.02)
-
-
-def test_kill_9_then_rerun_resumes_from_latest_checkpoint(tmp_path):
+def test_kill_9_then_rerun_resumes_the_latest_checkpoint_exactly(tmp_path, capture_learn, capsys):
     config = {
         **TINY,
         "run": "killed",
@@ -200,20 +337,27 @@ def test_kill_9_then_rerun_resumes_from_latest_checkpoint(tmp_path):
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     stage = runs / "killed" / "long"
     try:
-        _wait_for(lambda: (stage / "checkpoints" / "step_200").is_dir(), 120, proc)
+        wait_for(lambda: (stage / "checkpoints" / "step_200" / "model.zip").is_file(), proc, "checkpoints/step_200")
         os.kill(proc.pid, signal.SIGKILL)
     finally:
         proc.wait()
+    assert proc.returncode == -signal.SIGKILL
     assert not (stage / "DONE").exists() and not (stage / "final").exists()
     first_stamp = (runs / "killed" / "first" / "final" / "model.zip").stat().st_mtime_ns
     steps = sorted(int(p.name[5:]) for p in (stage / "checkpoints").glob("step_*"))
+    assert steps[-1] >= 200
     latest = stage / "checkpoints" / f"step_{steps[-1]}"
     kept = {p.name: p.read_bytes() for p in latest.iterdir()}
 
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
-    assert done.returncode == 0, done.stdout + done.stderr
-    assert "first: PPO on PandaGraspCube, 100 steps: done, skipping" in done.stdout
-    assert f"resuming from checkpoints/step_{steps[-1]} ({steps[-1]:,} of 6,000 steps)" in done.stdout
+    resumed = capture_learn(PPO)  # the rerun, in this process, so that its model can be looked at
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "first: PPO on PandaGraspCube, 100 steps: done, skipping" in out
+    assert f"resuming from checkpoints/step_{steps[-1]} ({steps[-1]:,} of 6,000 steps)" in out
+    # the model that went on learning was the latest checkpoint exactly: policy and value weights,
+    # Adam's moments, step count and VecNormalize statistics, not the warm start from first/
+    assert len(resumed) == 1
+    assert_resumed_from(resumed[0], latest)
     assert (stage / "DONE").is_file()
     assert (runs / "killed" / "first" / "final" / "model.zip").stat().st_mtime_ns == first_stamp
     assert {p.name: p.read_bytes() for p in latest.iterdir()} == kept  # never overwritten
@@ -223,6 +367,49 @@ def test_kill_9_then_rerun_resumes_from_latest_checkpoint(tmp_path):
         timesteps = [int(r["timesteps"]) for r in csv.DictReader(fh)]
     assert timesteps == list(range(100, 6001, 100))  # rows after the checkpoint were trimmed, none repeated
     assert not list(stage.rglob(".tmp-*"))
+
+
+def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it(tmp_path, capture_learn):
+    """SAC, interrupted by SIGINT (Ctrl-C) between periodic checkpoints: the run saves where it is,
+    replay buffer included, exits 130; the rerun loads weights, optimizers, entropy coefficient,
+    statistics and the buffer itself (not an empty one)."""
+    config = {
+        "run": "interrupted",
+        "defaults": {"algo": "sac", "env_options": {"horizon": 50}, "n_envs": 2, "checkpoint_every": 1_000_000,
+                     "log_every": 100, "eval_episodes": 1,
+                     "sac": {"learning_starts": 100, "batch_size": 32, "buffer_size": 5000}},
+        "stages": [{"name": "base", "timesteps": 1_000_000}],
+    }
+    path = write_config(tmp_path, config)
+    runs = tmp_path / "runs"
+    stage = runs / "interrupted" / "base"
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        # a learning-curve row means learn() is running and past learning_starts
+        wait_for(lambda: len((stage / "progress.csv").read_text().splitlines()) >= 2 if (stage / "progress.csv").is_file() else False,
+                 proc, "a progress.csv row")
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, out
+    assert "interrupted; rerun the same command to resume from the latest checkpoint" in out
+    checkpoints = list((stage / "checkpoints").glob("step_*"))
+    assert len(checkpoints) == 1, checkpoints  # none periodic: this one is Ctrl-C's
+    saved = checkpoints[0]
+    steps = int(saved.name[5:])
+    assert 100 <= steps < 1_000_000 and (saved / "replay_buffer.pkl").is_file()
+    assert not (stage / "final").exists() and not (stage / "DONE").exists()
+
+    resumed = capture_learn(SAC, stop=True)
+    with pytest.raises(StopAfterResume):
+        main([str(path), "--runs-dir", str(runs), "--no-progress"])
+    assert len(resumed) == 1
+    assert_resumed_from(resumed[0], saved)
+    assert resumed[0]["num_timesteps"] == steps < 5000
+    # one buffer row per step of the 2 envs (Ctrl-C may land between counting a step and storing it)
+    assert steps // 2 - 1 <= resumed[0]["replay_buffer"].pos <= steps // 2 and not resumed[0]["replay_buffer"].full
 
 
 def test_sac_stage_keeps_replay_buffer_with_latest_checkpoint_only(tmp_path):

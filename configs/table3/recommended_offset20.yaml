@@ -9,7 +9,7 @@ defaults:
     joint_noise: 0.02
     reward: {lift_height: 2.0}
   n_envs: 16
-  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5}
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
   ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
   checkpoint_every: 50000
   eval_episodes: 40

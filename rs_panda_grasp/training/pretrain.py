@@ -36,6 +36,7 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize
 
+from rs_panda_grasp.config import squash_mode
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
 
@@ -64,15 +65,22 @@ class PretrainResult:
         }
 
 
-def _deterministic_action(policy: Any, obs: th.Tensor, squash: bool) -> th.Tensor:
-    mean = policy.get_distribution(obs).distribution.mean
-    return th.tanh(mean) if squash else mean
+def _gaussian_mean(policy: Any, obs: th.Tensor) -> th.Tensor:
+    return policy.get_distribution(obs).distribution.mean
 
 
 def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[str, Any], squash: bool, rng: np.random.Generator) -> float:
+    """Fit the Gaussian mean to the labels in the mean's own space: atanh(label) for the squashed policy.
+
+    Why not the squared error of tanh(mean): its gradient vanishes once tanh saturates, so an
+    overshoot is never undone. Measured: that fit left the gripper's mean at up to 38 (labels
+    +-0.97, i.e. atanh 2.1), PPO's samples there rounded to +-1, and the PPO ratio overflowed
+    (approx_kl inf at the first update; the policy lost every lift within 100k steps).
+    """
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
     opt = th.optim.Adam(params, lr=cfg["learning_rate"])
-    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(labels, dtype=th.float32)
+    targets = np.arctanh(labels) if squash else labels
+    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(targets, dtype=th.float32)
     n, batch = len(x), cfg["batch_size"]
     loss_value = float("nan")
     for _ in range(cfg["epochs"]):
@@ -80,7 +88,7 @@ def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[st
         total = 0.0
         for start in range(0, n, batch):
             idx = order[start : start + batch]
-            loss = ((_deterministic_action(policy, x[idx], squash) - y[idx]) ** 2).mean()
+            loss = ((_gaussian_mean(policy, x[idx]) - y[idx]) ** 2).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -132,7 +140,8 @@ def pretrain(
 ) -> PretrainResult:
     """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic."""
     cfg = stage_config["pretrain"]
-    squash = bool(stage_config["policy"]["squash"])
+    mode = squash_mode(stage_config["policy"])
+    squash = mode != "none"
     gamma = float(stage_config["ppo"]["gamma"])
     policy = model.policy
     rng = np.random.default_rng(stage_config["seed"])
@@ -166,8 +175,9 @@ def pretrain(
                     else:
                         normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
                         with th.no_grad():
-                            sample = policy.get_distribution(th.as_tensor(normed)).sample()
-                        action = np.clip(sample.numpy().reshape(-1).astype(np.float64), -1.0, 1.0)
+                            sample = policy.get_distribution(th.as_tensor(normed)).sample().numpy().reshape(-1).astype(np.float64)
+                        # squash: env samples pre-tanh u (the env wrapper would squash it); true samples tanh(u)
+                        action = np.tanh(sample) if mode == "env" else np.clip(sample, -1.0, 1.0)
                     ep_obs.append(obs.astype(np.float32))
                     ep_labels.append(np.clip(expert, -LABEL_CLIP, LABEL_CLIP).astype(np.float32))
                     obs, reward, terminated, truncated, info = env.step(action)
