@@ -434,6 +434,14 @@ def test_sac_stage_keeps_replay_buffer_with_latest_checkpoint_only(tmp_path):
     assert th.equal(base.log_ent_coef, tuned_start.log_ent_coef)  # the learned entropy coefficient is carried too
     for key, value in base.policy.state_dict().items():
         assert th.equal(value, tuned_start.policy.state_dict()[key]), key
+    # ...and so are the actor's, the critics' and the entropy coefficient's Adam moments
+    _, saved, _ = load_from_zip_file(stage / "final" / "model.zip")
+    optimizers = {"actor.optimizer": tuned_start.actor.optimizer, "critic.optimizer": tuned_start.critic.optimizer,
+                  "ent_coef_optimizer": tuned_start.ent_coef_optimizer}
+    assert set(optimizers) == {name for name in saved if name != "policy"}
+    for name, optimizer in optimizers.items():
+        assert saved[name]["state"], name
+        assert_same(optimizer.state_dict(), saved[name], name)
     assert json.loads((runs / "sac" / "tuned" / "eval.json").read_text())["episodes"] == 1
 
 
@@ -462,21 +470,125 @@ def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
     assert json.loads((stage / "eval.json").read_text())["num_timesteps"] == chosen_model.num_timesteps
 
 
-def test_a_diverged_run_ends_with_one_line_and_keeps_its_checkpoints(tmp_path, monkeypatch, capsys):
-    from stable_baselines3 import PPO
+def _poison_after(monkeypatch, optimizer_steps: int) -> None:
+    """Make the policy's weights NaN for real, right after its ``optimizer_steps``-th Adam step (a
+    diverged update): one parameter is filled with NaN, and torch, PPO and our code see what follows."""
+    real_build = train_module.build_model
 
-    real_learn = PPO.learn
+    def build(stage, venv, start=None):
+        model, vecnorm = real_build(stage, venv, start)
+        optimizer, real_step, count = model.policy.optimizer, model.policy.optimizer.step, [0]
 
-    def learn_then_nan(self, total_timesteps, callback=None, **kwargs):
-        real_learn(self, 200, callback=callback, **kwargs)  # two rollouts, a checkpoint at 100
-        raise ValueError("Expected parameter loc ... to satisfy the constraint Real(), but found invalid values")
+        def step(*args, **kwargs):
+            result = real_step(*args, **kwargs)
+            count[0] += 1
+            if count[0] == optimizer_steps:
+                with th.no_grad():
+                    model.policy.action_net.bias.fill_(math.nan)
+            return result
 
-    monkeypatch.setattr(PPO, "learn", learn_then_nan)
-    config = {**TINY, "run": "nan", "stages": [{"name": "base", "timesteps": 1000}]}
+        optimizer.step = step
+        return model, vecnorm
+
+    monkeypatch.setattr(train_module, "build_model", build)
+
+
+NAN_RUN = {**TINY, "run": "nan", "stages": [{"name": "base", "timesteps": 1000}]}  # 2 epochs x 2 minibatches per update
+
+
+def _checkpoint_weights_finite(stage: Path) -> dict[str, bool]:
+    found = {}
+    for folder in sorted((stage / "checkpoints").glob("step_*")):
+        _, params, _ = load_from_zip_file(folder / "model.zip")
+        found[folder.name] = all(bool(th.isfinite(v).all()) for v in params["policy"].values())
+    return found
+
+
+def test_nan_inside_an_update_ends_with_one_line_and_keeps_the_finite_checkpoints(tmp_path, monkeypatch, capsys):
+    # the 2nd update's 2nd minibatch leaves NaN weights; its 3rd minibatch hands them to torch, whose
+    # Normal refuses them (a ValueError); the weights, not the message, make it a divergence
+    _poison_after(monkeypatch, optimizer_steps=6)
     runs = tmp_path / "runs"
-    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 1
+    assert main([str(write_config(tmp_path, NAN_RUN)), "--runs-dir", str(runs), "--no-progress"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "training diverged" in err[0] and "mean_bound" in err[0]
+    assert len(err) == 1, err
+    assert "training diverged (NaN in the policy: action_net.bias)" in err[0] and "near step 200" in err[0]
+    assert "mean_bound" in err[0] and err[0].startswith(str(runs / "nan" / "base"))
     stage = runs / "nan" / "base"
     assert not (stage / "final").exists() and not (stage / "DONE").exists()
-    assert any((p / "model.zip").is_file() for p in (stage / "checkpoints").glob("step_*"))
+    assert _checkpoint_weights_finite(stage) == {"step_100": True}
+
+
+def test_nan_weights_after_an_update_are_caught_before_they_are_checkpointed(tmp_path, monkeypatch, capsys):
+    # the 2nd update's last Adam step leaves NaN weights and no error; the next rollout starts with
+    # the divergence check, before the step_200 checkpoint would have saved them
+    _poison_after(monkeypatch, optimizer_steps=8)
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, NAN_RUN)), "--runs-dir", str(runs), "--no-progress"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "training diverged (NaN in the policy: action_net.bias)" in err[0] and "near step 200" in err[0], err
+    stage = runs / "nan" / "base"
+    assert not (stage / "final").exists() and not (stage / "DONE").exists()
+    assert _checkpoint_weights_finite(stage) == {"step_100": True}
+    # rerunning resumes from the last finite checkpoint (and, unpoisoned now, finishes)
+    monkeypatch.undo()
+    assert main([str(runs.parent / "nan.yaml"), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert "resuming from checkpoints/step_100" in capsys.readouterr().out
+    assert load_policy(stage)[0].num_timesteps == 1000
+
+
+@pytest.mark.parametrize("weights_nan, message", [
+    (False, "Expected parameter loc ... to satisfy the constraint Real(), but found invalid values"),
+    (True, "some other wording of the same failure"),
+])
+def test_divergence_is_told_by_the_weights_not_by_the_error_text(tmp_path, monkeypatch, capsys, weights_nan, message):
+    real_learn = PPO.learn
+
+    def learn_then_fail(self, total_timesteps, callback=None, **kwargs):
+        real_learn(self, 200, callback=callback, **kwargs)  # two rollouts, a checkpoint at 100
+        if weights_nan:
+            with th.no_grad():
+                self.policy.value_net.weight[0, 0] = math.nan
+        raise ValueError(message)
+
+    monkeypatch.setattr(PPO, "learn", learn_then_fail)
+    runs = tmp_path / "runs"
+    path = write_config(tmp_path, NAN_RUN)
+    if weights_nan:
+        assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 1
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "training diverged (NaN in the policy: value_net.weight)" in err[0], err
+    else:  # torch's words with finite weights: not a divergence, the error is not hidden
+        with pytest.raises(ValueError, match="invalid values"):
+            main([str(path), "--runs-dir", str(runs), "--no-progress"])
+    assert not (runs / "nan" / "base" / "final").exists()
+    assert any((p / "model.zip").is_file() for p in (runs / "nan" / "base" / "checkpoints").glob("step_*"))
+
+
+def test_scripted_start_schedule_reaches_the_envs_during_training(tmp_path, monkeypatch):
+    """A real (short) training run with scripted_start 1.0 annealed to 0: the probability every
+    training env holds at each episode start follows the schedule, rollout by rollout."""
+    seen: dict[int, list[tuple[float, int]]] = {}
+    real_reset = GraspGymEnv.reset
+
+    def reset(self, **kwargs):
+        result = real_reset(self, **kwargs)
+        seen.setdefault(id(self), []).append((self.env.scripted_start, self.env.scripted_start_taken))
+        return result
+
+    monkeypatch.setattr(GraspGymEnv, "reset", reset)
+    stage = make_stage({
+        "env_options": {"horizon": 50, "scripted_start": 1.0, "scripted_start_steps": [5, 5]},
+        "n_envs": 2, "ppo": {"rollout_steps": 100, "batch_size": 100, "n_epochs": 1},
+        "timesteps": 400, "scripted_start_final": 0.0, "checkpoint_every": 1000, "log_every": 100,
+    })
+    train_until_final(stage, tmp_path / "stage", None, progress=False, log=lambda _: None)
+    assert len(seen) == 2  # the two training envs (no evaluation env here)
+    schedule = [scripted_start_probability(1.0, 0.0, t, 400) for t in (0, 100, 200, 300)]
+    assert schedule == [1.0, 0.75, 0.5, 0.25]
+    for resets in seen.values():
+        # one 50-step episode per env per 100-step rollout; an episode starts at the end of the
+        # rollout before it (SB3 resets on done), so with the probability set for that rollout
+        assert [p for p, _ in resets] == [1.0, *schedule]
+        assert all(taken == 5 for p, taken in resets if p == 1.0)  # certain warm starts, 5 scripted steps
+    assert json.loads((tmp_path / "stage" / "final" / "checkpoint.json").read_text())["num_timesteps"] == 400

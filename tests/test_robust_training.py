@@ -106,3 +106,36 @@ def test_seed_and_stages_flags_run_one_stage_under_seed_folder(tmp_path, capsys)
     assert yaml.safe_load((stage / "stage.yaml").read_text())["seed"] == 1
     assert curriculum([str(path), "--runs-dir", str(runs), "--stages", "nope"]) == 2
     assert "unknown stage" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("squash", ["env", True])
+def test_ppo_ratio_stays_exact_at_saturation_only_with_squash_env(squash):
+    """The root of the squashed policy's overflow: atanh of samples that rounded to +-1.
+
+    With the mean deep in saturation (12 pre-tanh) a small change of the mean (0.02) moves the log
+    ratio of a stored sample by ~z * 0.02 / std per dimension, z its distance from the mean in stds:
+    z ~ N(0, 1) for the stored pre-tanh sample (squash: env), but z ~ -17 for atanh's capped
+    reconstruction (squash: true), for every sample and every dimension.
+    """
+    import torch as th
+
+    stage = make_stage({"env_options": {"horizon": 50}, "n_envs": 2, "ppo": {"rollout_steps": 100, "batch_size": 50},
+                        "policy": {"squash": squash, "log_std_init": -1.5}})
+    venv = make_vec_env(stage)
+    model, _ = build_model(stage, venv)
+    venv.close()
+    policy = model.policy
+    obs = th.zeros(256, 46)
+    with th.no_grad():
+        policy.action_net.bias.fill_(12.0)
+        policy.action_net.weight.mul_(0.0)
+        actions, _, log_prob = policy(obs)
+        _, again, _ = policy.evaluate_actions(obs, actions)
+        assert th.allclose(again, log_prob, atol=1e-3)  # before any update the ratio is 1 either way
+        policy.action_net.bias.add_(0.02)
+        _, moved, _ = policy.evaluate_actions(obs, actions)
+    log_ratio = (moved - log_prob).abs()
+    if squash == "env":
+        assert float(log_ratio.max()) < 1.5 and float(actions.abs().max()) > 5.0  # pre-tanh samples stored
+    else:
+        assert float(log_ratio.min()) > 5.0 and float(actions.abs().max()) <= 1.0  # the overflow's seed
