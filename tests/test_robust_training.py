@@ -81,9 +81,10 @@ def test_pretrain_clones_the_teacher_sets_statistics_and_fits_the_critic():
     before = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]
     result = pretrain(model, vecnorm, stage.config, log=lambda _: None)
     venv.close()
-    assert result.env_steps == 2 * 3 * 120 and result.episodes == 6
-    assert result.rounds[0]["actor"] == "script" and result.rounds[1]["actor"].startswith("policy")
-    assert result.rounds[-1]["actor_loss"] < 0.05  # the actor follows the teacher's labels
+    assert result.env_steps == 3 * 120 + 2 * 3 * 120 and result.episodes == 6  # 3 untrained episodes, then 2 rounds
+    assert result.rounds[0]["round"] == "before" and result.rounds[0]["success_rate"] == 0.0
+    assert result.rounds[1]["actor"] == "script" and result.rounds[2]["actor"].startswith("policy")
+    assert result.rounds[-1]["actor_loss"] < 0.2  # pre-tanh squared error: the actor follows the teacher
     assert vecnorm.obs_rms.count == 720 and np.sum(vecnorm.obs_rms.var > 1e-12) > 30  # set from the data
     assert float(model.policy.log_std.detach().mean()) == pytest.approx(-2.0)
     after = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]

@@ -132,6 +132,30 @@ def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
     return out
 
 
+#: Episodes of the untrained policy measured before cloning (the curve's starting point).
+UNTRAINED_EPISODES = 5
+
+
+def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mode: str, episodes: int, seed: int) -> dict[str, Any]:
+    """Deterministic success of the policy as built, before any cloning (seeds below DAgger's)."""
+    successes = steps = 0
+    for i in range(episodes):
+        obs, _ = env.reset(seed=SEED_BASE + 100_000 * seed - 1 - i)
+        success = False
+        for _ in range(env.env.horizon):
+            normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
+            with th.no_grad():
+                mean = policy.get_distribution(th.as_tensor(normed)).distribution.mean.numpy().reshape(-1).astype(np.float64)
+            action = np.tanh(mean) if mode != "none" else np.clip(mean, -1.0, 1.0)
+            obs, _, terminated, truncated, info = env.step(action)
+            success |= bool(info["success"])
+            steps += 1
+            if terminated or truncated:
+                break
+        successes += int(success)
+    return {"episodes": episodes, "successes": successes, "success_rate": successes / max(episodes, 1), "env_steps": steps}
+
+
 def pretrain(
     model: BaseAlgorithm,
     vecnorm: VecNormalize,
@@ -157,6 +181,11 @@ def pretrain(
     try:
         with th.no_grad():
             policy.log_std.fill_(cfg["log_std"])
+        before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg["episodes_per_round"]), stage_config["seed"])
+        env_steps += before["env_steps"]
+        rounds.append({"round": "before", "actor": "untrained policy (deterministic)", "episodes": before["episodes"],
+                       "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
+        log(f"  pretrain: the untrained policy lifts {before['successes']}/{before['episodes']}")
         nominal = None
         for r in range(cfg["rounds"]):
             successes = 0
