@@ -84,3 +84,52 @@ def test_unstable_simulation_truncates_with_a_flag(cube_env):
     assert np.all(np.isfinite(obs)) and np.isfinite(reward)
     with pytest.raises(ValueError, match="terminated episode"):
         env.step_vector(np.zeros(8))
+
+
+def _scripted_until_success(env, script, limit=600):
+    """Step the gym env with the scripted grasp until its first successful step; (step, last result)."""
+    for t in range(limit):
+        result = env.step(script())
+        if result[4]["success"]:
+            return t, result
+    raise AssertionError("the scripted grasp never succeeded")
+
+
+def test_terminate_on_success_ends_the_episode_at_the_first_successful_step():
+    from rs_panda_grasp.scripted import ScriptedGrasp
+    from rs_panda_grasp.train import make_env
+
+    # default (the paper's fixed-length episodes): success does not terminate
+    env = rs_panda_grasp.GraspGymEnv("PandaGraspCube", horizon=600)
+    env.reset(seed=0)
+    script = ScriptedGrasp()
+    script.reset(env.env)
+    first, (_, _, terminated, truncated, _) = _scripted_until_success(env, script)
+    assert 50 < first < 599 and not terminated and not truncated
+    env.step(script())  # the episode goes on
+    env.close()
+    # terminate_on_success: the same run, through the training wrapper, ends at that very step
+    env = make_env("PandaGraspCube", {"horizon": 600, "terminate_on_success": True})
+    env.reset(seed=0)
+    script = ScriptedGrasp()
+    script.reset(env.unwrapped.env)
+    for t in range(first):
+        _, _, terminated, truncated, info = env.step(script())
+        assert not terminated and not truncated and not info  # EpisodeStats: empty until the end
+    _, reward, terminated, truncated, info = env.step(script())
+    assert terminated and not truncated
+    stats = info["episode_stats"]
+    assert stats["success"] and stats["success_steps"] == 1 and stats["length"] == first + 1
+    assert reward > 2.0  # the success weight (2) counts on the terminating step
+    with pytest.raises(ValueError, match="terminated episode"):
+        env.step(script())
+    env.close()
+    # robosuite's own step says done on the same step
+    task = robosuite.make("PandaGraspCube", robots="Panda", terminate_on_success=True)
+    task.reset()
+    script = ScriptedGrasp()
+    script.reset(task)
+    for t in range(first + 1):
+        *_, done, info = task.step(script())
+        assert done == (t == first) == info["success"], t
+    task.close()

@@ -386,9 +386,9 @@ def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it
     cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
-        # a learning-curve row means learn() is running and past learning_starts
-        wait_for(lambda: len((stage / "progress.csv").read_text().splitlines()) >= 2 if (stage / "progress.csv").is_file() else False,
-                 proc, "a progress.csv row")
+        # two learning-curve rows (steps 100, 200): learn() is running, past learning_starts, updating
+        wait_for(lambda: (stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) >= 3,
+                 proc, "two progress.csv rows")
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=600)
     finally:
@@ -399,7 +399,7 @@ def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it
     assert len(checkpoints) == 1, checkpoints  # none periodic: this one is Ctrl-C's
     saved = checkpoints[0]
     steps = int(saved.name[5:])
-    assert 100 <= steps < 1_000_000 and (saved / "replay_buffer.pkl").is_file()
+    assert 200 <= steps < 1_000_000 and (saved / "replay_buffer.pkl").is_file()
     assert not (stage / "final").exists() and not (stage / "DONE").exists()
 
     resumed = capture_learn(SAC, stop=True)

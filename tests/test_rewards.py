@@ -91,3 +91,100 @@ def test_reward_weights_are_configurable(make_env):
     env = make_env("PandaGraspCube", reward={"reach_distance": 2.0})
     reward, info = env._evaluate(np.array([0, 0, 0, 0, 0, 0, 0, -1.0]))
     assert reward == pytest.approx(2.0 * info["terms"]["reach_distance"])
+
+
+def test_lift_height_term_function():
+    assert R.lift_height_reward(True, 0.05, 0.1) == pytest.approx(0.5)
+    assert R.lift_height_reward(True, 0.25, 0.1) == 1.0  # capped at the success height
+    assert R.lift_height_reward(True, -0.01, 0.1) == 0.0  # pressed into the table: no credit
+    assert R.lift_height_reward(False, 0.05, 0.1) == 0.0  # only while grasped
+    assert R.lift_height_reward(True, 0.05, 0.2) == pytest.approx(0.25)
+
+
+def test_lift_height_term_along_a_scripted_lift(make_env):
+    """At every state of a real grasp and lift: the fraction of lift_height gained while both pads
+    hold the object, capped at 1, and worth its weight in the reward."""
+    from rs_panda_grasp.scripted import ScriptedGrasp
+
+    env = make_env("PandaGraspCube", reward={**R.BASELINE_WEIGHTS, "lift_height": 2.0})
+    script = ScriptedGrasp()
+    script.reset(env)
+    seen = {"partial": 0, "full": 0, "held_on_table": 0}
+    checked_weight = False
+    for _ in range(450):
+        action = script()
+        _, _, _, info = env.step(action)
+        height, term = info["object_height"], info["terms"]["lift_height"]
+        if info["grasped"] and info["phase"] == "lift":
+            assert term == pytest.approx(min(max(height / 0.1, 0.0), 1.0)), height
+            if 0.02 < height < 0.08:
+                seen["partial"] += 1
+                if not checked_weight:  # at this state, the term adds 2 x its value to the reward
+                    with_term, _ = env._evaluate(action)
+                    env.reward_weights = dict(R.BASELINE_WEIGHTS)
+                    without, _ = env._evaluate(action)
+                    env.reward_weights = {**R.BASELINE_WEIGHTS, "lift_height": 2.0}
+                    assert with_term - without == pytest.approx(2.0 * height / 0.1)
+                    checked_weight = True
+            seen["full"] += height > 0.1
+            seen["held_on_table"] += abs(height) < 0.002
+        else:
+            assert term == 0.0
+    assert all(seen.values()) and checked_weight, seen
+
+
+@pytest.mark.parametrize("dist", [0.0, 0.01, 0.024])
+def test_lift_phase_distance_and_velocity_terms(cube_env, dist):
+    env = cube_env
+    _place_object_at_grip_offset(env, [0.0, 0.0, -dist])
+    m, d = env._mj_model, env._mj_data
+    qvel = np.array([0.1, -0.2, 0.1, 0.2, -0.1, 0.3, 0.2])
+    d.qvel[env._arm_dof] = qvel
+    mujoco.mj_forward(m, d)
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jacp, jacr, env._grip_site)
+    twist = np.concatenate([jacp @ d.qvel, jacr @ d.qvel])  # the grip site's velocity, independently
+    assert np.abs(twist).sum() > 0.1
+    reward, info = env._evaluate(np.zeros(8))
+    t = info["terms"]
+    assert info["phase"] == "lift" and info["distance"] == pytest.approx(dist, abs=1e-9)
+    assert t["lift_distance"] == pytest.approx(1 - math.tanh(10 * dist))
+    assert t["lift_velocity"] == pytest.approx(1 - math.tanh(np.abs(twist).mean()), rel=1e-6)
+    assert t["lift_velocity"] < 0.95  # the moving hand is paid less than one at rest
+    assert t["reach_distance"] == t["reach_velocity"] == t["reach_gripper_open"] == 0.0  # gated off
+    # the object hangs 17 cm up between the open fingers, touching neither: no lift credit
+    assert info["object_height"] > 0.1 and not info["left_finger_contact"] and not info["right_finger_contact"]
+    assert t["lift_height"] == 0.0 and t["lift_contact"] == 0.0 and t["lift_success"] == 0.0
+    expected = t["lift_distance"] + t["lift_velocity"] + 0.5 * t["lift_contact"] + 2.0 * t["lift_success"]
+    assert reward == pytest.approx(expected)  # baseline weights 1, 1 (grip 0: no close term)
+    d.qvel[env._arm_dof] = 0.0
+    mujoco.mj_forward(m, d)
+    _, info = env._evaluate(np.zeros(8))
+    assert info["terms"]["lift_velocity"] == pytest.approx(1.0)  # at rest
+
+
+def test_contact_geoms_fingers_counts_any_finger_geom_pads_only_the_pads(make_env):
+    """The nearly closed fingers rest their tips on the cube's top: the finger meshes touch it,
+    the pads (inner faces, above the tips) do not. Only contact_geoms='fingers' calls that a grasp."""
+    results = {}
+    for geoms in ("pads", "fingers"):
+        env = make_env("PandaGraspCube", contact_geoms=geoms)
+        m, d = env._mj_model, env._mj_data
+        d.qpos[env._finger_qpos] = [0.005, -0.005]
+        mujoco.mj_forward(m, d)
+        pad = m.geom("gripper0_right_finger1_pad_collision").id
+        d.qpos[env._object_qpos : env._object_qpos + 3] = [d.geom_xpos[pad][0], 0.0, 1.0035 - 0.03]
+        d.qpos[env._object_qpos + 3 : env._object_qpos + 7] = [1.0, 0.0, 0.0, 0.0]
+        mujoco.mj_forward(m, d)
+        touching = {m.geom(int(g)).name for pair in d.contact.geom[: d.ncon] for g in pair if env._is_robot[g]}
+        _, info = env._evaluate(np.zeros(8))
+        results[geoms] = (env.finger_contacts(), info["grasped"], touching, env._is_left.copy(), env._is_right.copy())
+    (pads, pads_grasped, touching, pad_left, pad_right) = results["pads"]
+    (fingers, fingers_grasped, touching_too, finger_left, finger_right) = results["fingers"]
+    assert touching == touching_too == {"gripper0_right_finger1_collision", "gripper0_right_finger2_collision"}
+    assert pads == (False, False) and not pads_grasped
+    assert fingers == (True, True) and fingers_grasped
+    # the finger sets hold the pads and more
+    assert np.all(finger_left >= pad_left) and finger_left.sum() > pad_left.sum() and np.all(finger_right >= pad_right)
+    with pytest.raises(ValueError, match="contact_geoms must be 'pads' or 'fingers'"):
+        make_env("PandaGraspCube", contact_geoms="palm")
