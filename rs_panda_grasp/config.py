@@ -39,6 +39,8 @@ or changes (``joint_limits: 1.0``), and a weight of 0 switches a term off. Every
         save_replay_buffer: true    # SAC: keep the buffer with the latest checkpoint (for resume)
         select: last                # last | best: final/ holds the last weights, or the checkpoint
                                     #   (or last weights) with the best deterministic evaluation
+        showcase: false             # true: after the stage, curve.png and video.mp4 (one evaluation
+                                    #   episode) beside eval.json (the quick start's)
 
 Every problem is reported as one line ``file: key: problem`` (:class:`ConfigError`); the CLI
 turns it into exit status 2.
@@ -155,6 +157,7 @@ STAGE_DEFAULTS: dict[str, Any] = {
     "scripted_start_final": None,
     "save_replay_buffer": True,
     "select": "last",
+    "showcase": False,
 }
 
 
@@ -317,6 +320,7 @@ STAGE_SCHEMA: dict[str, Callable[[Any], str | None]] = {
     "scripted_start_final": _optional(lambda v: None if _is_number(v) and 0.0 <= v <= 1.0 else "a probability in [0, 1]"),
     "save_replay_buffer": _bool,
     "select": _choice(SELECTIONS),
+    "showcase": _bool,
     **{key: _mapping for key in NESTED_SCHEMAS},
 }
 TOP_KEYS = ("run", "defaults", "stages")

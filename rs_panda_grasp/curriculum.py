@@ -76,7 +76,69 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
             f"over {result['episodes']} episodes, mean return {result['mean_return']:.1f}",
             flush=True,
         )
+        if cfg.get("showcase"):
+            for line in write_showcase(stage_dir, result):
+                print(f"  {line}", flush=True)
     return results
+
+
+def write_showcase(stage_dir: Path, result: dict) -> list[str]:
+    """``curve.png`` (success from the untrained policy through pretraining and PPO to the final
+    evaluation, against env steps) and ``video.mp4`` (one evaluation episode); returns what was written."""
+    import csv
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    written = []
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    offset = 0
+    pretrain = stage_dir / "pretrain.json"
+    if pretrain.is_file():
+        info = json.loads(pretrain.read_text())
+        total_episodes = sum(r["episodes"] for r in info["rounds"])
+        per_episode = info["env_steps"] / max(total_episodes, 1)
+        steps, xs, ys, labels = 0.0, [], [], []
+        for r in info["rounds"]:  # each round's success at the env steps taken when it ended
+            if r["round"] != "before":
+                steps += r["episodes"] * per_episode
+            xs.append(steps)
+            ys.append(r["success_rate"])
+            labels.append("untrained" if r["round"] == "before" else f"round {r['round']}" + (" (script)" if r["round"] == 0 else ""))
+        ax.plot(xs, ys, "o-", label="DAgger rounds (script, then the policy, acting)")
+        for x, y, label in zip(xs, ys, labels):
+            ax.annotate(label, (x, y), textcoords="offset points", xytext=(3, -12), fontsize=7)
+        offset = info["env_steps"]
+    rows = []
+    if (stage_dir / "progress.csv").is_file():
+        with open(stage_dir / "progress.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    if rows:
+        ax.plot([offset + int(r["timesteps"]) for r in rows], [float(r["success_rate"]) for r in rows], label="PPO training episodes (stochastic)")
+    ax.plot([offset + result.get("num_timesteps", 0)], [result["success_rate"]], "r*", markersize=12,
+            label=f"final: {result['success_rate']:.0%} of {result['episodes']} deterministic episodes")
+    ax.set_xlabel("env steps")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(-0.03, 1.05)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(stage_dir / "curve.png", dpi=100)
+    plt.close(fig)
+    written.append(f"wrote {stage_dir / 'curve.png'}")
+    from rs_panda_grasp.policies import CheckpointPolicy
+    from rs_panda_grasp.video import record
+
+    policy = CheckpointPolicy(stage_dir / "final")
+    options = {**policy.env_options, "scripted_start": 0.0}
+    try:
+        video = record(policy.env_name, policy, stage_dir / "video.mp4", options, width=480, height=360, frame_skip=6, seed=424_242)
+        written.append(f"wrote {stage_dir / 'video.mp4'} ({video['frames']} frames of one evaluation episode)")
+    except RuntimeError as exc:  # no GL: say how to get it, keep the rest
+        written.append(f"no video: {str(exc).splitlines()[0]}")
+    return written
 
 
 def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) -> Curriculum:

@@ -135,7 +135,7 @@ def test_shipped_configs_include_every_subfolder():
     names = [_name(p) for p in shipped_configs()]
     on_disk = sorted(_name(p) for p in CONFIGS.rglob("*.yaml"))
     assert sorted(names) == on_disk and len(names) == len(set(names))
-    assert {"full", "quick", "one_shot", "adapt_offset10", "adapt_offset20", "adapt_moving", "sac_base", "recommended"} <= set(names)
+    assert {"full", "quick", "smoke", "one_shot", "adapt_offset10", "adapt_offset20", "adapt_moving", "sac_base", "recommended"} <= set(names)
     assert {"practical/practical_anneal", "practical/one_shot", "practical/adapt_offset10", "table3/recommended_offset10"} <= set(names)
 
 
@@ -153,7 +153,7 @@ def test_no_argument_prints_usage_and_every_shipped_config(capsys):
 
 def test_shipped_configs_match_the_paper_schedule():
     configs = {_name(p): load_config(p, check_envs=False, check_checkpoints=False) for p in shipped_configs()}
-    full, quick = configs["full"], configs["quick"]
+    full, smoke = configs["full"], configs["smoke"]
     assert [(s.name, s.config["timesteps"], s.start_stage) for s in full.stages] == [
         ("base", 10_000_000, None),
         ("redundancy", 500_000, "base"),
@@ -163,10 +163,10 @@ def test_shipped_configs_match_the_paper_schedule():
     penalties = [{k: v for k, v in s.config["env_options"]["reward"].items() if k not in BASELINE_WEIGHTS} for s in full.stages]
     assert penalties == [{}, {"joint_limits": 1.0}, {"joint_limits": 1.0, "smoothness": 1.0}, {"joint_limits": 1.0, "smoothness": 1.0, "collision": 5.0}]
     assert full.stages[-1].config["env"] == "PandaGraspObstacles"
-    # quick.yaml is full.yaml with only the run length cut: same envs, rewards, hyperparameters.
+    # smoke.yaml is full.yaml with only the run length cut: same envs, rewards, hyperparameters.
     cut = ("timesteps", "checkpoint_every", "eval_episodes", "n_envs")
-    assert [s.name for s in quick.stages] == [s.name for s in full.stages]
-    for q, f in zip(quick.stages, full.stages):
+    assert [s.name for s in smoke.stages] == [s.name for s in full.stages]
+    for q, f in zip(smoke.stages, full.stages):
         assert {k: v for k, v in q.config.items() if k not in cut} == {k: v for k, v in f.config.items() if k not in cut}
         assert q.config["timesteps"] <= 10_000
     one = configs["one_shot"].stages

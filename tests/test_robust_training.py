@@ -140,3 +140,28 @@ def test_ppo_ratio_stays_exact_at_saturation_only_with_squash_env(squash):
         assert float(log_ratio.max()) < 1.5 and float(actions.abs().max()) > 5.0  # pre-tanh samples stored
     else:
         assert float(log_ratio.min()) > 5.0 and float(actions.abs().max()) <= 1.0  # the overflow's seed
+
+
+def test_showcase_writes_curve_and_video(tmp_path, capsys):
+    import imageio.v3 as iio
+
+    from rs_panda_grasp.rendering import available_backends
+
+    cfg = {
+        "run": "show",
+        "defaults": {"env_options": {"horizon": 40}, "n_envs": 2, "ppo": {"rollout_steps": 80, "batch_size": 40, "n_epochs": 1},
+                     "checkpoint_every": 80, "log_every": 80, "eval_episodes": 2, "policy": {"squash": "env"}},
+        "stages": [{"name": "base", "timesteps": 80, "showcase": True, "pretrain": {"rounds": 1, "episodes_per_round": 2, "epochs": 1}}],
+    }
+    path = tmp_path / "show.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    assert curriculum([str(path), "--runs-dir", str(tmp_path / "runs"), "--no-progress"]) == 0
+    stage = tmp_path / "runs" / "show" / "base"
+    curve = iio.imread(stage / "curve.png")
+    assert curve.shape[0] > 200 and curve.std() > 5
+    out = capsys.readouterr().out
+    assert "curve.png" in out
+    if not available_backends():
+        pytest.fail("no EGL/OSMesa library: install libegl1 libegl-mesa0 or libosmesa6 to render the showcase video")
+    frames = iio.imread(stage / "video.mp4")
+    assert frames.shape[0] == 40 // 6 + 1 + 1 and frames.std() > 10  # every 6th of 40 steps (0..36), then the last
