@@ -119,12 +119,19 @@ def classify(run: Run) -> dict[str, Stage]:
     return roles
 
 
+_EVALUATIONS: dict[str, dict] = {}
+
+
 def _eval(stage: Stage | None, env: str, options: dict, episodes: int, workers: int | None, trace: bool = False):
+    """One cell's evaluation (the same cell asked twice in a report is evaluated once)."""
     from rs_panda_grasp.evaluate import evaluate
 
     if stage is None or stage.final is None:
         return None
-    return evaluate(str(stage.final), env, options, episodes=episodes, seed=REPORT_SEED, workers=workers, trace=trace)
+    key = json.dumps([str(stage.final.resolve()), env, options, episodes, trace], sort_keys=True, default=str)
+    if key not in _EVALUATIONS:
+        _EVALUATIONS[key] = evaluate(str(stage.final), env, options, episodes=episodes, seed=REPORT_SEED, workers=workers, trace=trace)
+    return _EVALUATIONS[key]
 
 
 def _frac(result: dict | None) -> str:
@@ -288,6 +295,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     run = load_run(run_dir)
     if not run.stages:
         raise ValueError(f"{run_dir}: no stage directories (with stage.yaml) found")
+    _EVALUATIONS.clear()  # checkpoints may have changed since an earlier report in this process
     root = pathlib.Path(runs_root) if runs_root else run_dir.parent
     fig_dir = run_dir / "report"
     fig_dir.mkdir(exist_ok=True)
