@@ -131,7 +131,8 @@ PRETRAIN_DEFAULTS: dict[str, Any] = {
     "value_epochs": 20,
 }
 
-NORMALIZE_DEFAULTS: dict[str, Any] = {"obs": True, "reward": False, "clip_obs": 10.0, "clip_reward": 10.0}
+#: ``update: false`` freezes the observation statistics (e.g. those pretraining set from its data).
+NORMALIZE_DEFAULTS: dict[str, Any] = {"obs": True, "reward": False, "clip_obs": 10.0, "clip_reward": 10.0, "update": True}
 
 STAGE_DEFAULTS: dict[str, Any] = {
     "env": "PandaGraspCube",
@@ -285,7 +286,7 @@ POLICY_SCHEMA = {
     "log_std_init": _float(),
     "ortho_init": _bool,
 }
-NORMALIZE_SCHEMA = {"obs": _bool, "reward": _bool, "clip_obs": _float(0.0, exclusive=True), "clip_reward": _float(0.0, exclusive=True)}
+NORMALIZE_SCHEMA = {"obs": _bool, "reward": _bool, "clip_obs": _float(0.0, exclusive=True), "clip_reward": _float(0.0, exclusive=True), "update": _bool}
 PRETRAIN_SCHEMA = {
     "rounds": _int(0),
     "episodes_per_round": _int(1),

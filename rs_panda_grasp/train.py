@@ -247,7 +247,7 @@ def configure_normalizer(vecnorm: VecNormalize, stage: Stage) -> VecNormalize:
     vecnorm.clip_obs = norm["clip_obs"]
     vecnorm.clip_reward = norm["clip_reward"]
     vecnorm.gamma = stage.algo_params["gamma"]
-    vecnorm.training = True
+    vecnorm.training = bool(norm.get("update", True))  # false: statistics frozen during training
     return vecnorm
 
 
