@@ -10,11 +10,16 @@
 #   * pretrain (training/pretrain.py): the actor starts as a DAgger clone of the scripted grasp and the
 #     critic as a fit of its returns: with the paper's random start and the reverse curriculum, a probe on
 #     R lifted from q0 in ~3% of training episodes after 2.3M steps (FACTS.md); a 90-episode clone alone
-#     lifted 26/40 on R (deterministic, seeds 424242+), measured before this config was run;
+#     lifted 26/40 on R (deterministic, seeds 424242+), a 6 x 100-episode one 96/100 (runs/recommended_lr1e-4,
+#     checkpoints/step_0, seeds 424242-424341);
 #   * networks 256-256 (Table 4: policy 64-64, value 128-128): one policy for four objects and a value of
 #     returns up to ~500; not ablated here;
-#   * PPO learning_rate 1e-4, ent_coef 0, target_kl 0.03 (Table 4: 3e-4, 1e-4, none): a fine-tuning of a
-#     policy that already works, so updates are kept small; not ablated here;
+#   * PPO rollouts of 19,200 steps (2 episodes per env) in batches of 2,400, 5 epochs (40 minibatch
+#     updates), lr 1e-4, ent_coef 0, target_kl 0.02 (Table 4: 1,800-step rollouts, batch 512, 60 updates,
+#     3e-4, 1e-4, none): measured from the cloned policy, Table 4's rollouts at lr 1e-4 took the training
+#     success from 94-100% to 0 within 110k steps (runs/recommended_lr1e-4), and still lost it at lr 3e-5
+#     (~45% at 100k) and partly at 3e-6; with 19,200-step rollouts at lr 1e-4 it stayed at 75-100% over
+#     270k steps. 60 updates on 3 episodes' worth of samples fit the noise of their advantages;
 #   * policy squash: env (train.py TanhActions): the paper's tanh-squashed Gaussian, with the pre-tanh
 #     sample stored and squashed on the way to the env, so PPO's ratio needs no atanh: with SB3's
 #     squashed distribution a first run of this config, whose cloned gripper mean had run to 38,
@@ -33,27 +38,24 @@ defaults:
     reward: {lift_height: 2.0}
   n_envs: 16
   policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
-  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
-  checkpoint_every: 250000
-  eval_episodes: 40
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5}
+  checkpoint_every: 100000
+  eval_episodes: 30
   select: best
 stages:
   - name: base
-    timesteps: 2000000
-    pretrain: {rounds: 6, episodes_per_round: 100}
+    timesteps: 500000
+    pretrain: {rounds: 5, episodes_per_round: 80}
   - name: redundancy
     start_from: base
-    timesteps: 500000
-    checkpoint_every: 100000
+    timesteps: 300000
     env_options: {reward: {joint_limits: 1.0}}
   - name: smoothing
     start_from: redundancy
-    timesteps: 500000
-    checkpoint_every: 100000
+    timesteps: 300000
     env_options: {reward: {joint_limits: 1.0, smoothness: 0.5}}
   - name: obstacles
     start_from: smoothing
     env: PandaGraspObstacles
-    timesteps: 500000
-    checkpoint_every: 100000
+    timesteps: 300000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}

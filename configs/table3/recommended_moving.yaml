@@ -10,13 +10,13 @@ defaults:
     reward: {lift_height: 2.0}
   n_envs: 16
   policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
-  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.03}
-  checkpoint_every: 50000
-  eval_episodes: 40
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5}
+  checkpoint_every: 60000
+  eval_episodes: 30
   select: best
 stages:
   - name: moving
     env: PandaGraspMovingCube
     start_from: runs/recommended/base
-    timesteps: 250000
+    timesteps: 240000
     env_options: {conveyor_speed: 0.1}
