@@ -65,8 +65,32 @@ class PretrainResult:
         }
 
 
-def _gaussian_mean(policy: Any, obs: th.Tensor) -> th.Tensor:
-    return policy.get_distribution(obs).distribution.mean
+def _regress(
+    params: list[th.nn.Parameter],
+    predict: Callable[[th.Tensor], th.Tensor],
+    inputs: np.ndarray,
+    targets: np.ndarray,
+    epochs: int,
+    cfg: Mapping[str, Any],
+    rng: np.random.Generator,
+) -> float:
+    """Minibatch Adam on the squared error of ``predict(inputs)``; returns the last epoch's mean loss."""
+    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
+    x, y = th.as_tensor(inputs, dtype=th.float32), th.as_tensor(targets, dtype=th.float32)
+    n, batch = len(x), cfg["batch_size"]
+    loss_value = float("nan")
+    for _ in range(epochs):
+        order = th.as_tensor(rng.permutation(n))
+        total = 0.0
+        for start in range(0, n, batch):
+            idx = order[start : start + batch]
+            loss = ((predict(x[idx]) - y[idx]) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        loss_value = total / n
+    return loss_value
 
 
 def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[str, Any], squash: bool, rng: np.random.Generator) -> float:
@@ -78,43 +102,14 @@ def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[st
     (approx_kl inf at the first update; the policy lost every lift within 100k steps).
     """
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
-    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
     targets = np.arctanh(labels) if squash else labels
-    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(targets, dtype=th.float32)
-    n, batch = len(x), cfg["batch_size"]
-    loss_value = float("nan")
-    for _ in range(cfg["epochs"]):
-        order = th.as_tensor(rng.permutation(n))
-        total = 0.0
-        for start in range(0, n, batch):
-            idx = order[start : start + batch]
-            loss = ((_gaussian_mean(policy, x[idx]) - y[idx]) ** 2).mean()
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            total += loss.item() * len(idx)
-        loss_value = total / n
-    return loss_value
+    return _regress(params, lambda x: policy.get_distribution(x).distribution.mean, obs, targets, cfg["epochs"], cfg, rng)
 
 
 def _fit_critic(policy: Any, obs: np.ndarray, returns: np.ndarray, cfg: Mapping[str, Any], rng: np.random.Generator) -> float:
+    """Fit the value function to discounted returns (PPO's first advantages then mean something)."""
     params = list(policy.mlp_extractor.value_net.parameters()) + list(policy.value_net.parameters())
-    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
-    x, y = th.as_tensor(obs, dtype=th.float32), th.as_tensor(returns, dtype=th.float32)
-    n, batch = len(x), cfg["batch_size"]
-    loss_value = float("nan")
-    for _ in range(cfg["value_epochs"]):
-        order = th.as_tensor(rng.permutation(n))
-        total = 0.0
-        for start in range(0, n, batch):
-            idx = order[start : start + batch]
-            loss = ((policy.predict_values(x[idx]).squeeze(-1) - y[idx]) ** 2).mean()
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            total += loss.item() * len(idx)
-        loss_value = total / n
-    return loss_value
+    return _regress(params, lambda x: policy.predict_values(x).squeeze(-1), obs, returns, cfg["value_epochs"], cfg, rng)
 
 
 def _set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
