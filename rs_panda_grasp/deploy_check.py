@@ -20,11 +20,8 @@ the last command, and reports the success the policy keeps under it.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -231,18 +228,13 @@ def format_result(result: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.policies import parse_env_options
+    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options, write_json
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.deploy_check", description="Check a policy's commands against Franka's limits at 1 kHz.")
-
-    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
-    parser.add_argument("--env", help="task name (default: the policy's training env)")
-    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
-    parser.add_argument("--episodes", type=int, default=20)
-    parser.add_argument("--seed", type=int, default=424242)
+    add_rollout_arguments(parser, episodes=20, seed=424242)
     parser.add_argument("--rate-limit", action="store_true", help="apply a libfranka-style rate limiter to the 1 kHz references")
-    parser.add_argument("--json", help="write the result here")
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     args = parser.parse_args(argv)
     try:
         result = check(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.rate_limit)
@@ -251,11 +243,7 @@ def main(argv: list[str] | None = None) -> int:
         return USAGE_EXIT
     print(format_result(result))
     if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(json.dumps(result, indent=2) + "\n")
-        os.replace(tmp, path)
+        write_json(args.json, result)
     return 0 if result["within_limits"] else 1
 
 

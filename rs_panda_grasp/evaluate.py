@@ -21,11 +21,9 @@ Episode ``i`` uses seed ``seed + i`` whatever the number of workers, so results 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import multiprocessing as mp
 import os
-import pathlib
 import sys
 import time
 from typing import Any
@@ -259,18 +257,13 @@ def _format(result: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.policies import parse_env_options
+    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options, write_json
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
-
-    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("checkpoint", help="checkpoint path, or scripted / random / zero")
-    parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
-    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
-    parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / random / zero")
+    add_rollout_arguments(parser, episodes=100, seed=0)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
-    parser.add_argument("--json", help="write the results here (default: print only)")
+    parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--trace", help="also save joint velocities and torques of the first episode (.npz)")
     args = parser.parse_args(argv)
     try:
@@ -284,11 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     trace = result.pop("trace", None)
     print(_format(result))
     if args.json:
-        path = pathlib.Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(json.dumps(result, indent=2))
-        os.replace(tmp, path)
+        write_json(args.json, result)
     if args.trace and trace is not None:
         np.savez(args.trace, **trace)
     return 0

@@ -140,3 +140,24 @@ def parse_env_options(items: list[str] | None) -> dict:
         key, value = item.split("=", 1)
         options[key.strip()] = yaml.safe_load(value)
     return options
+
+
+def add_rollout_arguments(parser: Any, episodes: int, seed: int) -> None:
+    """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output."""
+    parser.add_argument("--env", help="task name (default: the policy's training env)")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
+    parser.add_argument("--episodes", type=int, default=episodes)
+    parser.add_argument("--seed", type=int, default=seed, help=f"episode i has seed SEED + i (default {seed})")
+    parser.add_argument("--json", help="also write the result here")
+
+
+def write_json(path: str | pathlib.Path, data: Any) -> None:
+    """Write ``data`` as JSON atomically (a temporary file beside it, then a rename)."""
+    import json
+    import os
+
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    os.replace(tmp, path)

@@ -13,7 +13,6 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
-import numpy as np
 from robosuite.models.objects import BoxObject, CylinderObject, MujocoObject
 
 from rs_panda_grasp.tasks.base import PandaGraspEnv
