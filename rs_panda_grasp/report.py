@@ -304,7 +304,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     missing: list[str] = []
     lines = [f"# Report: run `{run.name}`", ""]
     lines += ["Stages found: " + ", ".join(f"`{s.name}` ({s.algo}, {s.env}{'' if s.final else ', unfinished'})" for s in run.stages), ""]
-    lines += [f"Roles: " + ", ".join(f"{k} = `{v.name}`" for k, v in roles.items()), ""]
+    lines += ["Roles: " + ", ".join(f"{k} = `{v.name}`" for k, v in roles.items()), ""]
     seeds = f"seeds {REPORT_SEED}-{REPORT_SEED + episodes - 1}"
     lines += [f"Every cell: {episodes} deterministic episodes from q0, {seeds} (no training or selection seed), success = any step "
               "grasped with the object lifted `lift_height` (0.1 m) above rest. Intervals are 95% Wilson intervals over distinct episodes. "
