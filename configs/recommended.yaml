@@ -20,6 +20,12 @@
 #     success from 94-100% to 0 within 110k steps (runs/recommended_lr1e-4), and still lost it at lr 3e-5
 #     (~45% at 100k) and partly at 3e-6; with 19,200-step rollouts at lr 1e-4 it stayed at 75-100% over
 #     270k steps. 60 updates on 3 episodes' worth of samples fit the noise of their advantages;
+#   * fine-tuning stages: observation statistics frozen (normalize.update: false) and GAE lambda 0.99
+#     (Table 4: 0.95). Measured from the clone, training success over 5 x 48k-step windows: updating
+#     statistics, lambda 0.95 (the base stage's PPO phase): 0.95 0.86 0.80 0.81 0.76, and its checkpoints
+#     lifted 63-70% deterministically against the clone's 90% (so select: best kept the clone as the
+#     base); frozen statistics: 0.95 0.94 0.90 0.93 0.85; lambda 0.99: 0.96 0.96 0.93 0.93. Both keep
+#     the policy's inputs as the clone learned them and credit the delayed lift;
 #   * policy squash: env (train.py TanhActions): the paper's tanh-squashed Gaussian, with the pre-tanh
 #     sample stored and squashed on the way to the env, so PPO's ratio needs no atanh: with SB3's
 #     squashed distribution a first run of this config, whose cloned gripper mean had run to 38,
@@ -50,12 +56,18 @@ stages:
     start_from: base
     timesteps: 300000
     env_options: {reward: {joint_limits: 1.0}}
+    ppo: {gae_lambda: 0.99}        # fine-tuning stages: see the header
+    normalize: {update: false}
   - name: smoothing
     start_from: redundancy
     timesteps: 300000
     env_options: {reward: {joint_limits: 1.0, smoothness: 0.5}}
+    ppo: {gae_lambda: 0.99}
+    normalize: {update: false}
   - name: obstacles
     start_from: smoothing
     env: PandaGraspObstacles
     timesteps: 300000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
+    ppo: {gae_lambda: 0.99}
+    normalize: {update: false}

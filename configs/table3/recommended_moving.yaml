@@ -10,7 +10,8 @@ defaults:
     reward: {lift_height: 2.0}
   n_envs: 16
   policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
-  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5}
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5, gae_lambda: 0.99}
+  normalize: {update: false}     # as the recommended fine-tuning stages (see configs/recommended.yaml)
   checkpoint_every: 60000
   eval_episodes: 30
   select: best
