@@ -27,6 +27,8 @@ import json
 import os
 import pickle
 import shutil
+import signal
+import threading
 import time
 import warnings
 from collections.abc import Callable, Mapping
@@ -505,6 +507,42 @@ class ScriptedStartSchedule(BaseCallback):
         return True
 
 
+class GracefulInterrupt(BaseCallback):
+    """Ctrl-C during learning stops SB3 between two env steps instead of wherever the signal lands.
+
+    A KeyboardInterrupt raised inside a library call (tensorboard's writer holds a lock while it
+    queues an event) can leave that lock held, and the process then hangs at exit: seen once on a
+    loaded machine. While ``learn`` runs, the first SIGINT only sets a flag; this callback ends the
+    rollout at the next step, ``train_until_final`` saves a checkpoint and raises KeyboardInterrupt
+    itself. A second SIGINT interrupts at once, as usual.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.requested = False
+        self._previous: Any = None
+
+    def _on_training_start(self) -> None:
+        if threading.current_thread() is not threading.main_thread():
+            return  # signal handlers can only be installed from the main thread (e.g. not in Ray workers' threads)
+        self._previous = signal.getsignal(signal.SIGINT)
+
+        def request(signum: int, frame: Any) -> None:
+            if self.requested:  # the second Ctrl-C: do not wait
+                raise KeyboardInterrupt
+            self.requested = True
+
+        signal.signal(signal.SIGINT, request)
+
+    def _on_step(self) -> bool:
+        return not self.requested
+
+    def _on_training_end(self) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+            self._previous = None
+
+
 class Checkpointer(BaseCallback):
     """Saves ``checkpoints/step_<N>`` every ``every`` steps, at the start of a rollout (after the last update).
 
@@ -723,7 +761,8 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
         curve = LearningCurve(stage_dir / "progress.csv", cfg["log_every"], wall_offset)
         keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]
         checkpointer = Checkpointer(stage_dir, cfg["checkpoint_every"], vecnorm, curve, keep_buffer)
-        callbacks: list[BaseCallback] = [DivergenceGuard(stage_dir), curve, checkpointer]
+        interrupt = GracefulInterrupt()
+        callbacks: list[BaseCallback] = [interrupt, DivergenceGuard(stage_dir), curve, checkpointer]
         if cfg["scripted_start_final"] is not None:
             start_p = float(cfg["env_options"].get("scripted_start", 0.0))
             callbacks.append(ScriptedStartSchedule(start_p, cfg["scripted_start_final"], cfg["timesteps"]))
@@ -733,6 +772,8 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
         if remaining > 0:
             try:
                 model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, log_interval=1)
+                if interrupt.requested:
+                    raise KeyboardInterrupt  # stopped cleanly at a step: save below, then tell the CLI
             except KeyboardInterrupt:
                 if not non_finite_parameters(model):
                     checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
