@@ -108,3 +108,16 @@ def test_export_bad_input_is_one_line_and_writes_nothing(stage_dir, tmp_path, ca
     err = capsys.readouterr().err
     assert "vecnormalize.pkl" in err and len(err.strip().splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "locked"]
+
+
+def test_video_of_an_exported_policy(stage_dir, tmp_path, offscreen_gl):
+    import imageio.v3 as iio
+
+    from rs_panda_grasp.video import record
+
+    out = tmp_path / "policy.pt"
+    assert export_main([str(stage_dir), "-o", str(out)]) == 0
+    policy = load(str(out))
+    result = record(policy.env_name, policy, tmp_path / "exported.mp4", policy.env_options, width=96, height=64, frame_skip=10)
+    frames = iio.imread(tmp_path / "exported.mp4")
+    assert result["frames"] == frames.shape[0] == 40 // 10 + 1 and frames.std() > 5
