@@ -129,6 +129,9 @@ PRETRAIN_DEFAULTS: dict[str, Any] = {
     "learning_rate": 1.0e-3,
     "log_std": -1.5,
     "value_epochs": 20,
+    # options of the scripted teacher (rs_panda_grasp.scripted.ScriptedGrasp fields), e.g.
+    # {limit_push: 4.0} for a teacher that keeps the joints out of the limit band
+    "teacher": {},
 }
 
 #: ``update: false`` freezes the observation statistics (e.g. those pretraining set from its data).
@@ -247,6 +250,31 @@ def _auto_or_number(v: Any) -> str | None:
     return None if v == "auto" or _is_number(v) else "'auto' or a number"
 
 
+#: ScriptedGrasp fields that pretraining sets itself (a teacher must be stateless and hold q0's hand rotation).
+_TEACHER_FIXED = ("stateless", "hold_rotation")
+
+
+def _teacher_problem(v: Any) -> str | None:
+    """A mapping of numeric ScriptedGrasp fields (names and types checked against the dataclass)."""
+    import dataclasses
+
+    from rs_panda_grasp.scripted import ScriptedGrasp
+
+    if not isinstance(v, Mapping):
+        return "a mapping of ScriptedGrasp options"
+    fields = {f.name: f for f in dataclasses.fields(ScriptedGrasp) if f.name not in _TEACHER_FIXED}
+    for key, value in v.items():
+        if key not in fields:
+            return f"ScriptedGrasp options (unknown {key!r}; valid: {', '.join(fields)})"
+        default = getattr(ScriptedGrasp, key)
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                return f"true or false for teacher.{key}"
+        elif not _is_number(value):
+            return f"a number for teacher.{key}"
+    return None
+
+
 PPO_SCHEMA = {
     "learning_rate": _float(0.0, exclusive=True),
     "rollout_steps": _int(2),
@@ -295,6 +323,7 @@ PRETRAIN_SCHEMA = {
     "learning_rate": _float(0.0, exclusive=True),
     "log_std": _float(),
     "value_epochs": _int(0),
+    "teacher": lambda v: _teacher_problem(v),
 }
 NESTED_SCHEMAS = {
     "ppo": PPO_SCHEMA,

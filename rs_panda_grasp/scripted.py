@@ -50,6 +50,21 @@ class ScriptedGrasp:
     descend_radius: float = 0.02
     closed_gap: float = 0.006
     settled_finger_speed: float = 0.01
+    #: Gain of the secondary task that pushes joints out of the limit band (0: off). It acts in the
+    #: null space of the grip-site task (the Panda's 7th degree of freedom, the elbow's swivel), so
+    #: the hand's path is unchanged; a joint whose band the null space cannot leave (the elbow, joint
+    #: 4, whose angle the shoulder-wrist distance fixes) is left to the task.
+    limit_avoidance: float = 0.0
+    #: Gain of the same push applied directly, outside the null space: the task loop then corrects
+    #: the hand, so a joint the null space cannot move (the elbow at q0, on the edge of its band)
+    #: still leaves the band, at the cost of a small detour of the hand.
+    limit_push: float = 0.0
+    #: Where the avoidance starts, as a fraction of each joint's range from its nearer limit (beyond
+    #: the evaluation's 15% band, so that joints are pushed before they enter it).
+    limit_margin: float = 0.22
+    #: Slope of the descent cone: how far off the object's axis (m per m of height) the hand may be
+    #: and still start down. Wide is fast; narrow keeps the fingertips off the object's top edge.
+    descend_cone: float = 0.3
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -72,7 +87,26 @@ class ScriptedGrasp:
         w = self.orientation_gain * err
         twist = np.concatenate([v_lin, w])
         JJt = J @ J.T + self.damping * np.eye(6)
-        return J.T @ np.linalg.solve(JJt, twist)
+        qdot = J.T @ np.linalg.solve(JJt, twist)
+        if self.limit_avoidance > 0.0 or self.limit_push > 0.0:
+            away = self._away_from_limits()
+            qdot += self._null_space(J, JJt) @ (self.limit_avoidance * away) + self.limit_push * away
+        return qdot
+
+    def _away_from_limits(self) -> np.ndarray:
+        """Per joint: 0 outside the margin, rising linearly to 1 at the limit, pointing away from it."""
+        env = self.env
+        q = env._mj_data.qpos[env._arm_qpos]
+        low, high = env._joint_low, env._joint_high
+        margin = self.limit_margin * (high - low)
+        push_up = np.clip((low + margin - q) / margin, 0.0, 1.0)
+        push_down = np.clip((q - (high - margin)) / margin, 0.0, 1.0)
+        return push_up - push_down
+
+    @staticmethod
+    def _null_space(J: np.ndarray, JJt: np.ndarray) -> np.ndarray:
+        """I - J+ J with the damped pseudo-inverse of the task (joint motions that leave the grip site still)."""
+        return np.eye(J.shape[1]) - J.T @ np.linalg.solve(JJt, J)
 
     def stage_from_state(self, grip: np.ndarray, obj: np.ndarray) -> str:
         """The stage the current state calls for: lift when held, close at the grasp point,
@@ -92,7 +126,7 @@ class ScriptedGrasp:
         # a cone opening upwards: high above the object a coarse alignment is enough to start down
         # (descending tracks the object's xy anyway); near it the hand must be on target
         above = grip[2] - grasp_point[2]
-        if above > -0.005 and np.linalg.norm(grip[:2] - obj[:2]) < self.descend_radius + 0.3 * max(above, 0.0):
+        if above > -0.005 and np.linalg.norm(grip[:2] - obj[:2]) < self.descend_radius + self.descend_cone * max(above, 0.0):
             return "descend"
         return "approach"
 

@@ -189,7 +189,7 @@ def pretrain(
                 obs, _ = env.reset(seed=SEED_BASE + 100_000 * stage_config["seed"] + episodes)
                 if nominal is None:
                     nominal = nominal_hand_rotation(env.env)
-                script = ScriptedGrasp(hold_rotation=nominal, stateless=True)
+                script = ScriptedGrasp(hold_rotation=nominal, stateless=True, **cfg["teacher"])
                 script.reset(env.env)
                 ep_obs, ep_labels, ep_rewards, success = [], [], [], False
                 for _ in range(env.env.horizon):
