@@ -50,8 +50,12 @@ defaults:
   select: best
 stages:
   - name: base
-    timesteps: 500000
-    pretrain: {rounds: 5, episodes_per_round: 80}
+    timesteps: 300000
+    # teacher limit_push 2.0: the script pushes joints out of the limit band (scripted.py); measured on
+    # the cube on R, 40 episodes (seeds 424242+): band 17.4% -> 4.1% of steps, lifts 36/40 -> 39/40
+    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
+    ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
+    normalize: {update: false}
   - name: redundancy
     start_from: base
     timesteps: 300000
