@@ -164,3 +164,39 @@ def test_showcase_writes_curve_and_video(tmp_path, capsys):
         pytest.fail("no EGL/OSMesa library: install libegl1 libegl-mesa0 or libosmesa6 to render the showcase video")
     frames = iio.imread(stage / "video.mp4")
     assert frames.shape[0] == 40 // 6 + 1 + 1 and frames.std() > 10  # every 6th of 40 steps (0..36), then the last
+
+
+def _band_steps_and_lift(env: GraspGymEnv, seed: int, **teacher) -> tuple[int, bool]:
+    env.reset(seed=seed)
+    script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env.env), **teacher)
+    script.reset(env.env)
+    band, lifted = 0, False
+    for _ in range(600):
+        _, _, _, _, info = env.step(script())
+        band += int(np.any(info["joints_near_limit"]))
+        lifted |= info["success"]
+    return band, lifted
+
+
+def test_limit_push_teacher_spends_fewer_steps_in_the_joint_limit_band_and_still_lifts():
+    env = GraspGymEnv("PandaGraspCube", object_xy_range=[0.08, 0.08], joint_noise=0.02)
+    plain = pushed = 0
+    for seed in (0, 1, 2, 3):
+        b0, lift0 = _band_steps_and_lift(env, seed)
+        b1, lift1 = _band_steps_and_lift(env, seed, limit_push=2.0)
+        assert lift1 or not lift0, seed  # the push never costs a lift the plain teacher makes
+        plain, pushed = plain + b0, pushed + b1
+    assert plain > 0, "these starts should touch the band without the push"
+    assert pushed < 0.6 * plain, (plain, pushed)
+
+
+def test_pretrain_teacher_options_are_checked_against_the_script():
+    from rs_panda_grasp.config import ConfigError
+
+    make_stage({"pretrain": {"rounds": 1, "teacher": {"limit_push": 2.0, "limit_clamp": False}}})
+    with pytest.raises(ConfigError, match="unknown 'limit_pusj'"):
+        make_stage({"pretrain": {"rounds": 1, "teacher": {"limit_pusj": 2.0}}})
+    with pytest.raises(ConfigError, match="a number for teacher.gain"):
+        make_stage({"pretrain": {"rounds": 1, "teacher": {"gain": "fast"}}})
+    with pytest.raises(ConfigError, match="true or false for teacher.limit_clamp"):
+        make_stage({"pretrain": {"rounds": 1, "teacher": {"limit_clamp": 1}}})
