@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Idempotent setup: a virtual environment in .venv with the CPU build of torch and this
-# package (editable, with test extras), plus a headless GL library for offscreen video.
+# package (editable, with the test and sbx extras), plus a headless GL library for offscreen video.
 set -euo pipefail
 cd "$(dirname "$0")"
 PY="${PYTHON:-python3}"
@@ -14,7 +14,7 @@ if [ ! -f "$STAMP" ] || [ "$(cat "$STAMP")" != "$HASH" ]; then
     .venv/bin/pip install -q torch==2.13.0 2>/dev/null \
       || .venv/bin/pip install -q torch --index-url https://download.pytorch.org/whl/cpu
   fi
-  .venv/bin/pip install -q -e ".[test]"
+  .venv/bin/pip install -q -e ".[test,sbx]"   # sbx: SAC on JAX, which tests/test_sac_sbx.py covers
   echo "$HASH" > "$STAMP"
 fi
 # Headless rendering needs EGL (libegl1 libegl-mesa0) or OSMesa (libosmesa6).

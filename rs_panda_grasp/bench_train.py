@@ -1,14 +1,22 @@
 """Training throughput of SB3 PPO and SAC on this machine, beside the env-only rate (a benchmark, not a test).
 
     python -m rs_panda_grasp.bench_train [--ppo-envs 8 16] [--sac-envs 4] [--subproc-envs 2 4]
-                                         [--rollouts 4] [--sac-steps 3000] [--profile] [--json out.json]
+                                         [--rollouts 4] [--sac-steps 3000] [--sac-options sb3 sbx ...]
+                                         [--profile] [--json out.json]
 
 Rows, all measured in this one run, on the default stage config (Table 4 hyperparameters):
 * env only: one GraspGymEnv, random actions, one process (the bound for anything below);
 * VecEnv only: n envs in a DummyVecEnv with EpisodeStats and VecNormalize, random actions;
 * PPO training steps/s (DummyVecEnv, and SubprocVecEnv when asked), after one warm-up rollout;
 * PPO with the clipped Gaussian instead of the tanh-squashed one (same n_envs as the first row);
-* SAC training steps/s after its replay buffer holds ``learning_starts`` steps.
+* SAC training steps/s after its replay buffer holds ``learning_starts`` steps, one row per
+  implementation (``--sac-options``): ``sb3`` (stable-baselines3's SAC, as ``sac.backend: sb3``
+  trains), ``sb3-fused`` (the same with fused Adam steps and one foreach call for the target
+  update: fewer Python calls per update), ``sb3-compile`` (actor and critics through
+  ``torch.compile``; the row says so if it fails, e.g. without a C compiler) and ``sbx`` (SBX's
+  JAX SAC, as ``sac.backend: sbx`` trains; needs the ``sbx`` extra, the row says so if missing).
+  The SB3 variants are measured here only; training uses ``sb3`` or ``sbx``.
+Every row also shows its rate as a fraction of the env-only rate of the same run (``of env``).
 ``--profile`` prints where a short PPO run spends its time (cProfile), grouped by component.
 """
 
@@ -19,6 +27,7 @@ import cProfile
 import json
 import pstats
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -71,18 +80,82 @@ def vec_env_rate(n_envs: int, steps: int) -> tuple[float, float]:
     return timer.rates(n * n_envs)
 
 
-def training_rate(overrides: dict[str, Any], warmup: int, measured: int) -> tuple[float, float]:
-    """Training steps/s of the stage's algorithm: ``warmup`` steps untimed, then ``measured`` timed."""
+def training_rate(overrides: dict[str, Any], warmup: int, measured: int, prepare: Callable[[Any], None] | None = None) -> tuple[float, float]:
+    """Training steps/s of the stage's algorithm: ``warmup`` steps untimed, then ``measured`` timed.
+
+    ``prepare(model)`` changes the built model before the warm-up (the SB3 SAC variants).
+    """
     stage = make_stage(overrides)
     th.set_num_threads(stage.config["torch_threads"])
     venv = make_vec_env(stage)
     model, _ = build_model(stage, venv)
+    if prepare is not None:
+        prepare(model)
     model.learn(warmup)
     start = model.num_timesteps
     with Timer() as timer:
         model.learn(measured, reset_num_timesteps=False)
     venv.close()
     return timer.rates(model.num_timesteps - start)
+
+
+def _fused_adam(model: Any) -> None:
+    """SB3 SAC with fused Adam steps (one kernel per optimizer, not per parameter)."""
+    lr = model.lr_schedule(1.0)
+    model.actor.optimizer = th.optim.Adam(model.actor.parameters(), lr=lr, fused=True)
+    model.critic.optimizer = th.optim.Adam(model.critic.parameters(), lr=lr, fused=True)
+
+
+def _foreach_polyak(params: Any, target_params: Any, tau: float) -> None:
+    """SB3's polyak_update as one foreach call instead of two tensor ops per parameter."""
+    params, target_params = list(params), list(target_params)
+    if params:  # SAC also calls it on its (empty) batch-norm statistics
+        with th.no_grad():
+            th._foreach_lerp_(target_params, params, tau)
+
+
+def _torch_compile(model: Any) -> None:
+    """SB3 SAC's actor and critics through torch.compile (inductor; needs a C compiler on CPU)."""
+    for module in (model.actor, model.critic, model.critic_target):
+        module.forward = th.compile(module.forward)
+    model.actor.action_log_prob = th.compile(model.actor.action_log_prob)
+
+
+def sac_rows(option: str, n_envs: int, steps: int) -> tuple[str, tuple[float, float] | str]:
+    """(row label, rates or why it could not run) of one SAC implementation at sac_base's update ratio."""
+    sac: dict[str, Any] = {"algo": "sac", "n_envs": n_envs, "sac": {"learning_starts": 1000}}
+    warmup = 1200  # past learning_starts: the first updates (torch.compile's and JAX's compilation) go untimed
+    where = f"DummyVecEnv x{n_envs}"  # at sac_base's update ratio: 1 gradient step per env step
+    if option == "sb3":
+        return f"SAC training (SB3), {where}", training_rate(sac, warmup, steps)
+    if option == "sb3-fused":
+        import stable_baselines3.sac.sac as sb3_sac
+
+        original = sb3_sac.polyak_update
+        sb3_sac.polyak_update = _foreach_polyak
+        try:
+            return f"SAC training (SB3, fused Adam + foreach), {where}", training_rate(sac, warmup, steps, _fused_adam)
+        finally:
+            sb3_sac.polyak_update = original
+    if option == "sb3-compile":
+        label = f"SAC training (SB3, torch.compile), {where}"
+        try:
+            return label, training_rate(sac, warmup, steps, _torch_compile)
+        except Exception as exc:  # noqa: BLE001 -- inductor needs a working C compiler; report, do not crash the benchmark
+            return label, f"torch.compile failed: {type(exc).__name__}: {str(exc).splitlines()[0][:120] if str(exc) else ''}"
+    if option == "sbx":
+        from rs_panda_grasp.training.sac_sbx import SBXMissing, import_sbx
+
+        label = f"SAC training (SBX), {where}"
+        try:
+            import_sbx()
+        except SBXMissing:
+            return label, "not installed (pip install -e '.[sbx]')"
+        return label, training_rate({**sac, "sac": {**sac["sac"], "backend": "sbx"}}, warmup, steps)
+    raise ValueError(f"unknown SAC option {option!r}")
+
+
+SAC_OPTIONS = ("sb3", "sb3-fused", "sb3-compile", "sbx")
 
 
 def profile_ppo(n_envs: int, steps: int) -> None:
@@ -133,17 +206,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sac-envs", type=int, nargs="*", default=[4])
     parser.add_argument("--rollouts", type=int, default=4, help="timed PPO rollouts of 1,800 steps")
     parser.add_argument("--sac-steps", type=int, default=2000, help="timed SAC steps")
+    parser.add_argument("--sac-options", nargs="*", default=list(SAC_OPTIONS), choices=SAC_OPTIONS,
+                        help="SAC implementations to measure (default: all)")
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
     parser.add_argument("--profile", action="store_true")
     parser.add_argument("--json", help="also write the rows here")
     args = parser.parse_args(argv)
 
-    rows: list[tuple[str, float, float]] = []
-    print(f"{'':<58} {'steps/s':>8} {'per CPU-s':>10}  (CPU-s: this process only)")
+    rows: list[dict[str, Any]] = []
+    print(f"{'':<58} {'steps/s':>8} {'per CPU-s':>10} {'of env':>7}  (CPU-s: this process only)")
 
-    def report(label: str, rates: tuple[float, float]) -> None:
-        rows.append((label, *rates))
-        print(f"{label:<58} {rates[0]:8,.0f} {rates[1]:10,.0f}", flush=True)
+    def report(label: str, rates: tuple[float, float] | str) -> None:
+        if isinstance(rates, str):  # the row could not be measured: say why
+            rows.append({"row": label, "steps_per_s": None, "steps_per_cpu_s": None, "of_env_only": None, "error": rates})
+            print(f"{label:<58} {rates}", flush=True)
+            return
+        env_rate = rows[0]["steps_per_s"] if rows else rates[0]
+        ratio = rates[0] / env_rate
+        rows.append({"row": label, "steps_per_s": round(rates[0], 1), "steps_per_cpu_s": round(rates[1], 1), "of_env_only": round(ratio, 4)})
+        print(f"{label:<58} {rates[0]:8,.0f} {rates[1]:10,.0f} {ratio:7.1%}", flush=True)
 
     measured = 1800 * args.rollouts
     report("env only, one GraspGymEnv, random actions", env_only_rate(args.env_steps))
@@ -157,13 +238,13 @@ def main(argv: list[str] | None = None) -> int:
     for n in args.subproc_envs:
         report(f"PPO training, SubprocVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n, "vec_env": "subproc"}, 1800, measured))
     for n in args.sac_envs:
-        sac = {"algo": "sac", "n_envs": n, "sac": {"learning_starts": 1000}}
-        report(f"SAC training, DummyVecEnv x{n}, 1 update per env step", training_rate(sac, 1000, args.sac_steps))
+        for option in args.sac_options:
+            report(*sac_rows(option, n, args.sac_steps))
     if args.profile:
         profile_ppo(args.ppo_envs[0] if args.ppo_envs else 8, measured)
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump([{"row": label, "steps_per_s": round(w, 1), "steps_per_cpu_s": round(c, 1)} for label, w, c in rows], fh, indent=2)
+            json.dump(rows, fh, indent=2)
     return 0
 
 
