@@ -105,7 +105,11 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
             "observations and cannot be exported without their statistics"
         )
     algo = stage_config.get("algo")
-    if algo == "sac":
+    if algo == "sac" and (stage_config.get("sac") or {}).get("backend", "sb3") == "sbx":
+        from rs_panda_grasp.training.sac_sbx import sbx_actor_mean
+
+        actor, squash = sbx_actor_mean(model, stage_config), True  # the flax weights copied into torch
+    elif algo == "sac":
         actor, squash = _SACActorMean(model.actor), True
     else:
         from rs_panda_grasp.config import squash_mode
