@@ -56,10 +56,11 @@ def task_meter(name: str, mode: str = "gym", seed: int = 0) -> Callable[[int], f
     import robosuite
 
     import rs_panda_grasp  # noqa: F401
-    from rs_panda_grasp.train import EpisodeStats
+    from rs_panda_grasp.tasks.state import ACTION_DIM
+    from rs_panda_grasp.training.envs import EpisodeStats
 
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1, 1, size=(1024, 8)).astype(np.float32)
+    actions = rng.uniform(-1, 1, size=(1024, ACTION_DIM)).astype(np.float32)
     i = [0]
     if mode == "gym":
         genv = EpisodeStats(gymnasium.make(f"rs_panda_grasp/{name}-v0", disable_env_checker=True).unwrapped)

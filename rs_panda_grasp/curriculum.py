@@ -1,7 +1,7 @@
 """Run a curriculum: ``python -m rs_panda_grasp.curriculum CONFIG.yaml [--runs-dir runs]``.
 
 The stages of the config run in order, each in ``<runs-dir>/<run>/<stage>/`` (layout in
-:mod:`rs_panda_grasp.train`), a stage with ``start_from`` warm-starting from that stage's
+:mod:`rs_panda_grasp.training.stage`), a stage with ``start_from`` warm-starting from that stage's
 ``final/`` or from a checkpoint path. Everything is validated before the first step: a bad config
 prints one line ``file: key: problem`` and exits with status 2, writing nothing.
 
@@ -20,7 +20,16 @@ from pathlib import Path
 
 import yaml
 
-from rs_panda_grasp.config import CONFIGS_DIR, STAGE_DEFAULTS, ConfigError, Curriculum, TrainingDiverged, deep_merge, load_config, shipped_configs, stage_yaml
+from rs_panda_grasp.training.config import (
+    CONFIGS_DIR,
+    STAGE_DEFAULTS,
+    ConfigError,
+    Curriculum,
+    deep_merge,
+    load_config,
+    shipped_configs,
+    stage_yaml,
+)
 
 USAGE_EXIT = 2
 
@@ -55,7 +64,9 @@ def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
 
 def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> dict[str, dict]:
     """Run (or finish) every stage in order; returns each stage's evaluation."""
-    from rs_panda_grasp.train import run_stage  # heavy imports (torch, SB3) only once validated
+    from rs_panda_grasp.training.stage import (
+        run_stage,  # heavy imports (torch, SB3) only once validated
+    )
 
     run_dir = runs_dir / cur.run
     results: dict[str, dict] = {}
@@ -132,7 +143,7 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
     from rs_panda_grasp.video import record
 
     policy = CheckpointPolicy(stage_dir / "final")
-    options = {**policy.env_options, "scripted_start": 0.0}
+    options = policy.env_options
     try:
         video = record(policy.env_name, policy, stage_dir / "video.mp4", options, width=480, height=360, frame_skip=6, seed=424_242)
         written.append(f"wrote {stage_dir / 'video.mp4'} ({video['frames']} frames of one evaluation episode)")
@@ -182,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         print(f"{cur.path}: ok, {len(cur.stages)} stages -> {args.runs_dir / cur.run}")
         return 0
+    from rs_panda_grasp.training.divergence import TrainingDiverged
+
     try:
         run_curriculum(cur, args.runs_dir, progress=not args.no_progress)
     except KeyboardInterrupt:

@@ -15,35 +15,32 @@ import sys
 import numpy as np
 
 import rs_panda_grasp  # noqa: F401
+from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.policies import load, parse_env_options
 from rs_panda_grasp.rewards import TERM_NAMES
+from rs_panda_grasp.rollout import Step, run_episode
 
 
 def rollout_table(env_name: str, policy_spec: str, env_options: dict, every: int, seed: int) -> dict:
     """Run one episode, print the reward terms every ``every`` steps; return a summary."""
-    import robosuite
-
-    env = robosuite.make(env_name, robots="Panda", seed=seed, **env_options)
+    env = make_task(env_name, {**env_options, "seed": seed})
     policy = load(policy_spec)
-    env.reset()
-    policy.reset(env)
-    obs = env.state_vector().copy()
     short = {name: name.replace("reach_", "r.").replace("lift_", "l.").replace("gripper_", "g_") for name in TERM_NAMES}
     print(f"{'step':>4} {'phase':<5} {'dist':>6} {'height':>6} " + " ".join(f"{short[n]:>10}" for n in TERM_NAMES) + f" {'reward':>7}")
-    total, success_steps, terms_sum = 0.0, 0, dict.fromkeys(TERM_NAMES, 0.0)
-    for t in range(env.horizon):
-        obs, reward, terminated, truncated, info = env.step_vector(policy(obs))
-        total += reward
-        success_steps += int(info["success"])
+    terms_sum = dict.fromkeys(TERM_NAMES, 0.0)
+
+    def show(step: Step) -> None:
+        info = step.info
         for name, value in info["terms"].items():
             terms_sum[name] += value
-        if t % every == 0 or terminated or truncated:
+        if step.t % every == 0 or step.done:
             row = " ".join(f"{info['terms'][n]:10.3f}" for n in TERM_NAMES)
-            print(f"{t:4d} {info['phase']:<5} {info['distance']:6.3f} {info['object_height']:6.3f} {row} {reward:7.3f}")
-        if terminated or truncated:
-            break
+            print(f"{step.t:4d} {info['phase']:<5} {info['distance']:6.3f} {info['object_height']:6.3f} {row} {step.reward:7.3f}")
+
+    episode = run_episode(env, policy, on_step=show)
     env.close()
-    print(f"episode return {total:.1f}, steps with success {success_steps}/{t + 1}")
+    total, success_steps = episode.ret, episode.success_steps
+    print(f"episode return {total:.1f}, steps with success {success_steps}/{episode.steps}")
     return {"return": total, "success_steps": success_steps, "terms": terms_sum}
 
 

@@ -147,11 +147,12 @@ def check(
     rate_limit: bool = False,
 ) -> dict[str, Any]:
     """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics."""
-    import robosuite
     import torch
 
     import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.gym_env import make_task, split_options
     from rs_panda_grasp.policies import load
+    from rs_panda_grasp.rollout import run_episode
 
     torch.set_num_threads(1)
     if episodes < 1:
@@ -159,10 +160,10 @@ def check(
     policy = load(policy_spec)
     options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
     options.update(env_options or {})
-    options["scripted_start"] = 0.0
+    options, _ = split_options(options)  # the task's own starts (a training warm start is a front-end option)
     options["physics_timestep"] = FRANKA_CONTROL_PERIOD
     env_name = env_name or getattr(policy, "env_name", None) or "PandaGraspCube"
-    env = robosuite.make(env_name, robots="Panda", **options)
+    env = make_task(env_name, options)
     monitor = CommandMonitor()
     limiter = RateLimiter() if rate_limit else None
     law = env._law
@@ -173,23 +174,16 @@ def check(
 
     results = []
     try:
-        for i in range(episodes):
-            env.rng = np.random.default_rng(seed + i)
-            env.reset()
-            law = env._law  # rebuilt at every reset
+        def on_start(task) -> None:
+            nonlocal law
+            law = task._law  # rebuilt at every reset
             law.reference_hook = hook
             monitor.reset()
             if limiter is not None:
                 limiter.reset()
-            policy.reset(env)
-            obs = env.state_vector().copy()
-            success = False
-            for _ in range(env.horizon):
-                obs, _, terminated, truncated, info = env.step_vector(policy(obs))
-                success |= bool(info["success"])
-                if terminated or truncated:
-                    break
-            results.append(success)
+
+        for i in range(episodes):
+            results.append(run_episode(env, policy, seed + i, on_start=on_start).success)
     finally:
         law.reference_hook = None
         env.close()
@@ -228,7 +222,8 @@ def format_result(result: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options, write_json
+    from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.deploy_check", description="Check a policy's commands against Franka's limits at 1 kHz.")
     parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
@@ -243,7 +238,7 @@ def main(argv: list[str] | None = None) -> int:
         return USAGE_EXIT
     print(format_result(result))
     if args.json:
-        write_json(args.json, result)
+        atomic_write_json(args.json, result, make_parents=True)
     return 0 if result["within_limits"] else 1
 
 

@@ -30,6 +30,11 @@ from typing import Any
 
 import numpy as np
 
+from rs_panda_grasp import rollout
+from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
+
+_JOINT_VEL = STATE_LAYOUT["joint_vel"]
+
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """95% Wilson score interval for a binomial proportion (sound at 0/n and n/n)."""
@@ -67,52 +72,52 @@ def distinct_episodes(episodes: list[dict]) -> list[dict]:
     return list(seen.values())
 
 
-def run_episode(env, policy, seed: int, trace: bool = False) -> dict[str, Any]:
-    """One evaluation episode on the lean path; returns its metrics (and traces if asked)."""
-    env.rng = np.random.default_rng(seed)
-    env.reset()
-    start = start_fingerprint(env)
-    policy.reset(env)
-    obs = env.state_vector().copy()
-    ret, success_steps, near_limit_steps, collision_steps = 0.0, 0, 0, 0
-    qacc_sum, dtau_sum, first_success = 0.0, 0.0, None
-    prev_tau = None
-    per_joint = np.zeros(7)
+def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) -> dict[str, Any]:
+    """One evaluation episode (:func:`rs_panda_grasp.rollout.run_episode`); returns its metrics (and traces if asked).
+
+    ``warm_start`` (a :class:`~rs_panda_grasp.gym_env.ScriptedWarmStart`) only when asked for explicitly.
+    """
+    start = []
+    per_joint = np.zeros(ARM_DOF)
+    sums = {"qacc": 0.0, "dtau": 0.0, "near_limit": 0, "collision": 0}
+    prev_tau: list[np.ndarray] = []
     qvel_trace, tau_trace = [], []
-    steps = 0
-    for t in range(env.horizon):
-        obs, reward, terminated, truncated, info = env.step_vector(policy(obs))
-        steps += 1
-        ret += reward
+
+    def on_start(task) -> None:
+        if warm_start is not None:
+            warm_start(task)
+        start.append(start_fingerprint(task))
+
+    def on_step(step) -> None:
+        info = step.info
         tau = env._mj_data.ctrl[env._arm_act].copy()
-        if prev_tau is not None:
-            dtau_sum += float(np.mean(np.abs(tau - prev_tau)))
-        prev_tau = tau
-        qacc_sum += info["mean_abs_qacc"]
-        success_steps += int(info["success"])
-        near_limit_steps += int(bool(np.any(info["joints_near_limit"])))
-        per_joint += info["joints_near_limit"]
-        collision_steps += int(info["collision"])
-        if info["success"] and first_success is None:
-            first_success = (t + 1) * env.control_timestep
+        if prev_tau:
+            sums["dtau"] += float(np.mean(np.abs(tau - prev_tau[0])))
+        prev_tau[:] = [tau]
+        sums["qacc"] += info["mean_abs_qacc"]
+        sums["near_limit"] += int(bool(np.any(info["joints_near_limit"])))
+        per_joint[:] += info["joints_near_limit"]
+        sums["collision"] += int(info["collision"])
         if trace:
-            qvel_trace.append(obs[14:21].copy())
+            qvel_trace.append(step.obs[_JOINT_VEL].copy())
             tau_trace.append(tau)
-        if terminated or truncated:
-            break
+
+    episode = rollout.run_episode(env, policy, seed, on_start=on_start, on_step=on_step)
+    steps = episode.steps
+    first = episode.first_success
     out: dict[str, Any] = {
         "seed": seed,
-        "start": start,
-        "success": success_steps > 0,
-        "return": ret,
+        "start": start[0],
+        "success": episode.success,
+        "return": episode.ret,
         "steps": steps,
-        "success_steps": success_steps,
-        "near_limit_fraction": near_limit_steps / steps,
+        "success_steps": episode.success_steps,
+        "near_limit_fraction": sums["near_limit"] / steps,
         "near_limit_fraction_per_joint": (per_joint / steps).tolist(),
-        "mean_abs_qacc": qacc_sum / steps,
-        "torque_smoothness": dtau_sum / max(1, steps - 1),
-        "collision_steps": collision_steps,
-        "time_to_first_lift": first_success,
+        "mean_abs_qacc": sums["qacc"] / steps,
+        "torque_smoothness": sums["dtau"] / max(1, steps - 1),
+        "collision_steps": sums["collision"],
+        "time_to_first_lift": None if first is None else (first + 1) * env.control_timestep,
     }
     if trace:
         out["trace"] = {"joint_velocity": np.array(qvel_trace), "torque": np.array(tau_trace)}
@@ -124,14 +129,15 @@ def _worker(job: tuple[str, str, dict, list[int], bool]) -> list[dict]:
     import torch
 
     torch.set_num_threads(1)
-    import robosuite
-
     import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.gym_env import make_task, split_options
     from rs_panda_grasp.policies import load
 
     policy = load(policy_spec)
-    env = robosuite.make(env_name, robots="Panda", **env_options)
-    results = [run_episode(env, policy, s, trace=(trace_first and i == 0)) for i, s in enumerate(seeds)]
+    _, warm = split_options(env_options)
+    env = make_task(env_name, env_options)
+    warm_start = warm if warm.probability > 0.0 else None
+    results = [run_episode(env, policy, s, trace=(trace_first and i == 0), warm_start=warm_start) for i, s in enumerate(seeds)]
     env.close()
     return results
 
@@ -158,7 +164,7 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         "mean_success_steps": float(np.mean([e["success_steps"] for e in episodes])) if n else 0.0,
         "joint_limit_step_percent": 100.0 * float(np.mean([e["near_limit_fraction"] for e in episodes])) if n else 0.0,
         "joint_limit_step_percent_per_joint": (
-            (100.0 * np.mean([e["near_limit_fraction_per_joint"] for e in episodes], axis=0)).tolist() if n else [0.0] * 7
+            (100.0 * np.mean([e["near_limit_fraction_per_joint"] for e in episodes], axis=0)).tolist() if n else [0.0] * ARM_DOF
         ),
         "mean_abs_qacc": float(np.mean([e["mean_abs_qacc"] for e in episodes])) if n else 0.0,
         "torque_smoothness": float(np.mean([e["torque_smoothness"] for e in episodes])) if n else 0.0,
@@ -178,19 +184,18 @@ def evaluate(
     trace: bool = False,
 ) -> dict[str, Any]:
     """Evaluate ``policy_spec`` on ``env_name`` (default: the checkpoint's env) over ``episodes`` seeds."""
+    from rs_panda_grasp.gym_env import split_options, task_class
     from rs_panda_grasp.policies import load
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
-    options = dict(getattr(probe, "env_options", {}) if env_name is None else {})
-    options["scripted_start"] = 0.0  # a training-only reverse curriculum; evaluate from the task's start
+    # the policy's task options; a training warm start is not carried over (only an explicit one runs)
+    options = split_options(getattr(probe, "env_options", {}))[0] if env_name is None else {}
     options.update(env_options or {})
+    options["scripted_start"] = split_options(options)[1].probability  # reported: the warm start the episodes ran with
     env_name = env_name or getattr(probe, "env_name", None) or "PandaGraspCube"
-    from robosuite.environments.base import REGISTERED_ENVS
-
-    if env_name not in REGISTERED_ENVS:
-        raise ValueError(f"unknown env {env_name!r}")
+    task_class(env_name)  # an unknown env fails here, before any worker starts
     workers = max(1, min(workers or min(2, os.cpu_count() or 1), episodes))
     seeds = [seed + i for i in range(episodes)]
     chunks = [seeds[i::workers] for i in range(workers)]
@@ -257,7 +262,8 @@ def _format(result: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options, write_json
+    from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
     parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / random / zero")
@@ -277,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     trace = result.pop("trace", None)
     print(_format(result))
     if args.json:
-        write_json(args.json, result)
+        atomic_write_json(args.json, result, make_parents=True)
     if args.trace and trace is not None:
         np.savez(args.trace, **trace)
     return 0

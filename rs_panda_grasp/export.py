@@ -23,7 +23,6 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 from typing import Any
@@ -31,6 +30,8 @@ from typing import Any
 import numpy as np
 import torch as th
 from torch import nn
+
+from rs_panda_grasp.files import atomic_file
 
 #: File formats by suffix.
 FORMATS = {".onnx": "onnx", ".pt": "torchscript"}
@@ -92,7 +93,11 @@ class _SACActorMean(nn.Module):
 
 def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]]:
     """The checkpoint's policy as a :class:`DeployablePolicy` and the metadata that goes beside it."""
-    from rs_panda_grasp.train import CheckpointError, load_policy, resolve_checkpoint
+    from rs_panda_grasp.training.checkpoints import (
+        CheckpointError,
+        load_policy,
+        resolve_checkpoint,
+    )
 
     try:
         ckpt = resolve_checkpoint(checkpoint)
@@ -112,7 +117,7 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
     elif algo == "sac":
         actor, squash = _SACActorMean(model.actor), True
     else:
-        from rs_panda_grasp.config import squash_mode
+        from rs_panda_grasp.training.sections import squash_mode
 
         actor, squash = _PPOActorMean(model.policy), squash_mode(stage_config.get("policy") or {}) != "none"
     rms = vecnorm.obs_rms
@@ -122,15 +127,13 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
 
 def metadata(source: Path, stage_config: dict[str, Any]) -> dict[str, Any]:
     """What a robot-side user needs to feed the exported file and read its output."""
-    import robosuite
-
     import rs_panda_grasp  # noqa: F401
+    from rs_panda_grasp.gym_env import make_task, split_options
     from rs_panda_grasp.tasks.base import PAPER_Q0, STATE_DIM, STATE_LAYOUT
 
     env_name = stage_config.get("env", "PandaGraspCube")
-    options = dict(stage_config.get("env_options") or {})
-    options.pop("scripted_start", None)
-    env = robosuite.make(env_name, robots="Panda", **options)
+    options, _ = split_options(stage_config.get("env_options") or {})
+    env = make_task(env_name, options)
     try:
         law = env._law
         info = {
@@ -169,21 +172,6 @@ def metadata(source: Path, stage_config: dict[str, Any]) -> dict[str, Any]:
     return info
 
 
-def _atomic_write(path: Path, write: Any) -> None:
-    """``write(tmp_path)`` to a temporary file beside ``path``, then move it into place."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide the file from other users
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def export(checkpoint: str | Path, output: str | Path) -> dict[str, Any]:
     """Write the exported policy to ``output`` (.onnx or .pt) and its metadata to ``output``.json."""
     output = Path(output)
@@ -212,8 +200,8 @@ def export(checkpoint: str | Path, output: str | Path) -> dict[str, Any]:
                 )
 
     json_path = output.with_name(output.name + ".json")
-    _atomic_write(output, write_model)
-    _atomic_write(json_path, lambda tmp: tmp.write_text(json.dumps(meta, indent=2) + "\n"))
+    atomic_file(output, write_model)
+    atomic_file(json_path, lambda tmp: tmp.write_text(json.dumps(meta, indent=2) + "\n"))
     return meta
 
 

@@ -6,20 +6,88 @@ observable machinery, which the robosuite-facing ``env.step`` still serves.
 
 Episodes are truncated at the horizon (600 steps). Success does not terminate by default
 (``terminate_on_success=False``), as in the paper's fixed-length episodes.
+
+The front end adds one training device to the task, the scripted warm start (options
+``scripted_start`` and ``scripted_start_steps``, :class:`ScriptedWarmStart`): the task itself knows
+nothing of it, so a task built by :func:`make_task` (evaluation, video) always starts at its own
+initial state.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from robosuite.environments.base import REGISTERED_ENVS
 
-from rs_panda_grasp.tasks.base import STATE_DIM, PandaGraspEnv
+from rs_panda_grasp.tasks import registered_tasks
+from rs_panda_grasp.tasks.base import ACTION_DIM, STATE_DIM, PandaGraspEnv
 
 NAMESPACE = "rs_panda_grasp"
+#: Options of the front end, not of the task: the scripted warm start.
+WARM_START_OPTIONS = ("scripted_start", "scripted_start_steps")
+
+
+@dataclass
+class ScriptedWarmStart:
+    """A reverse curriculum for learning: with probability ``probability`` an episode starts where the
+    scripted grasp (:mod:`rs_panda_grasp.scripted`) has brought the scene after k steps, k drawn
+    uniformly from ``steps`` (inclusive); the episode then runs its full horizon from there.
+
+    Draws come from the task's own generator right after its reset (a uniform for the coin, an
+    integer for k), so a seeded episode is the same wherever it runs.
+    """
+
+    probability: float = 0.0
+    steps: tuple[int, int] = (0, 400)
+
+    def __post_init__(self) -> None:
+        p = self.probability
+        if not (isinstance(p, (int, float)) and 0.0 <= p <= 1.0):
+            raise ValueError(f"scripted_start must be a probability in [0, 1], got {p!r}")
+        steps = tuple(self.steps)
+        if len(steps) != 2 or not all(isinstance(k, int) and k >= 0 for k in steps) or steps[0] > steps[1]:
+            raise ValueError(f"scripted_start_steps must be [min, max] non-negative integers, got {self.steps!r}")
+        self.probability = float(p)
+        self.steps = steps
+
+    def __call__(self, task: PandaGraspEnv) -> int:
+        """After ``task.reset()``: maybe run the script; returns the number of scripted steps taken."""
+        if not (self.probability > 0.0 and task.rng.uniform() < self.probability):
+            return 0
+        from rs_panda_grasp.scripted import ScriptedGrasp
+
+        k = int(task.rng.integers(self.steps[0], self.steps[1] + 1))
+        script = ScriptedGrasp()
+        script.reset(task)
+        for _ in range(k):
+            task.advance_unscored(script())
+        task.start_episode_here()
+        return k
+
+
+def split_options(options: Mapping[str, Any]) -> tuple[dict[str, Any], ScriptedWarmStart]:
+    """Env options as (the task's options, the front end's warm start)."""
+    task_options = {k: v for k, v in options.items() if k not in WARM_START_OPTIONS}
+    warm = ScriptedWarmStart(options.get("scripted_start", 0.0), options.get("scripted_start_steps", (0, 400)))
+    return task_options, warm
+
+
+def task_class(task: str) -> type[PandaGraspEnv]:
+    """The registered grasp task of that name (``ValueError`` naming the known ones if none)."""
+    tasks = registered_tasks()
+    if task not in tasks:
+        raise ValueError(f"unknown task {task!r}; known tasks: {', '.join(sorted(tasks))}")
+    return tasks[task]
+
+
+def make_task(task: str, options: Mapping[str, Any]) -> PandaGraspEnv:
+    """The plain robosuite task from env options (front-end options such as the warm start are left out)."""
+    task_options, _ = split_options(options)
+    return task_class(task)(**{"robots": "Panda", **task_options})
 
 
 class GraspGymEnv(gym.Env):
@@ -36,39 +104,43 @@ class GraspGymEnv(gym.Env):
         render_height: int = 240,
         **options: Any,
     ) -> None:
-        cls = REGISTERED_ENVS.get(task)
-        if cls is None or not issubclass(cls, PandaGraspEnv):
-            known = sorted(k for k, v in REGISTERED_ENVS.items() if isinstance(v, type) and issubclass(v, PandaGraspEnv))
-            raise ValueError(f"unknown task {task!r}; known tasks: {', '.join(known)}")
+        cls = task_class(task)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if render_mode is not None:
             options.setdefault("has_offscreen_renderer", True)
         options.setdefault("robots", "Panda")
+        task_options, self.warm_start = split_options(options)
         self.task_name = task
-        self.env: PandaGraspEnv = cls(**options)
+        self.env: PandaGraspEnv = cls(**task_options)
+        #: Scripted steps before this episode's first step (0: it began at the task's own start).
+        self.scripted_start_taken = 0
         self.render_mode = render_mode
         self.render_camera = render_camera
         self.render_width = int(render_width)
         self.render_height = int(render_height)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(STATE_DIM,), dtype=np.float64)
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(8,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(ACTION_DIM,), dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         if seed is not None:
             self.env.rng = np.random.default_rng(seed)
         self.env.reset()
+        self.scripted_start_taken = self.warm_start(self.env)
         return self.env.state_vector().copy(), {"phase": "reach", "success": False}
 
     def step(self, action):
         return self.env.step_vector(action)
 
+    @property
+    def scripted_start(self) -> float:
+        """The warm start's probability (option ``scripted_start``)."""
+        return self.warm_start.probability
+
     def set_scripted_start(self, probability: float) -> None:
         """Change the reverse-curriculum probability between episodes (a training schedule's hook)."""
-        if not 0.0 <= probability <= 1.0:
-            raise ValueError(f"scripted_start must be a probability in [0, 1], got {probability!r}")
-        self.env.scripted_start = float(probability)
+        self.warm_start = ScriptedWarmStart(probability, self.warm_start.steps)
 
     def render(self):
         if self.render_mode != "rgb_array":

@@ -8,20 +8,17 @@ deterministically, exactly as it would have been evaluated during training.
 from __future__ import annotations
 
 import pathlib
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
+from rs_panda_grasp.rollout import Policy
 from rs_panda_grasp.scripted import ScriptedGrasp
-from rs_panda_grasp.tasks.base import STATE_DIM, PandaGraspEnv
+from rs_panda_grasp.tasks.base import PandaGraspEnv
+from rs_panda_grasp.tasks.state import ACTION_DIM, ARM_DOF, STATE_DIM
 
 BUILTIN = ("scripted", "random", "zero")
-
-
-class Policy(Protocol):
-    def reset(self, env: PandaGraspEnv) -> None: ...
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray: ...
+__all__ = ["BUILTIN", "CheckpointPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "ZeroPolicy", "load"]
 
 
 class ScriptedPolicy:
@@ -56,7 +53,7 @@ class RandomPolicy:
         self.rng = np.random.default_rng([self.seed, int(env.rng.integers(2**63))])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.rng.uniform(-1.0, 1.0, 8)
+        return self.rng.uniform(-1.0, 1.0, ACTION_DIM)
 
 
 class ZeroPolicy:
@@ -68,14 +65,15 @@ class ZeroPolicy:
         pass
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return np.array([0, 0, 0, 0, 0, 0, 0, -1.0])
+        return np.array([0.0] * ARM_DOF + [-1.0])
 
 
 class CheckpointPolicy:
     """A trained SB3 policy with its observation normalisation, acting deterministically."""
 
     def __init__(self, path: str | pathlib.Path) -> None:
-        from rs_panda_grasp.train import load_policy
+        from rs_panda_grasp.training.checkpoints import load_policy
+        from rs_panda_grasp.training.policy import tanh_in_env
 
         self.path = pathlib.Path(path)
         self.model, self.normalizer, self.stage_config = load_policy(self.path)
@@ -88,8 +86,6 @@ class CheckpointPolicy:
                 "observations and cannot be evaluated without their statistics"
             )
         self.name = str(self.path)
-        from rs_panda_grasp.train import tanh_in_env
-
         self.tanh = tanh_in_env(self.stage_config)  # the policy acts in pre-tanh space (squash: env)
 
     def reset(self, env: PandaGraspEnv) -> None:
@@ -149,15 +145,3 @@ def add_rollout_arguments(parser: Any, episodes: int, seed: int) -> None:
     parser.add_argument("--episodes", type=int, default=episodes)
     parser.add_argument("--seed", type=int, default=seed, help=f"episode i has seed SEED + i (default {seed})")
     parser.add_argument("--json", help="also write the result here")
-
-
-def write_json(path: str | pathlib.Path, data: Any) -> None:
-    """Write ``data`` as JSON atomically (a temporary file beside it, then a rename)."""
-    import json
-    import os
-
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    os.replace(tmp, path)

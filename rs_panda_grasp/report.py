@@ -15,15 +15,24 @@ no number is ever filled in.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
-import math
 import pathlib
 import sys
 from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
+
+from rs_panda_grasp.files import atomic_write_text
+from rs_panda_grasp.gym_env import split_options
+from rs_panda_grasp.report_figures import (
+    chained_curves,
+    curve_columns,
+    plot_bars,
+    plot_curves,
+    plot_traces,
+)
+from rs_panda_grasp.report_runs import Run, Stage, classify, load_run, sibling
 
 #: The paper's reported numbers (Tables 1-3, Section 5).
 PAPER = {
@@ -43,80 +52,6 @@ NOMINAL_JITTER: dict[str, Any] = {"object_xy_range": [0.01, 0.01], "joint_noise"
 REPORT_SEED = 424_242
 #: Options that describe the training distribution, replaced by each cell's own distribution.
 _DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
-
-
-@dataclass
-class Stage:
-    """One trained stage on disk."""
-
-    name: str
-    path: pathlib.Path
-    config: dict[str, Any]
-    order: int = 0
-
-    @property
-    def final(self) -> pathlib.Path | None:
-        final = self.path / "final"
-        return final if (final / "model.zip").exists() and (self.path / "DONE").exists() else None
-
-    @property
-    def weights(self) -> dict[str, float]:
-        return dict((self.config.get("env_options") or {}).get("reward") or {})
-
-    @property
-    def env(self) -> str:
-        return str(self.config.get("env", ""))
-
-    @property
-    def algo(self) -> str:
-        return str(self.config.get("algo", "ppo")).lower()
-
-    def curve(self) -> list[dict[str, float]]:
-        path = self.path / "progress.csv"
-        if not path.exists():
-            return []
-        with path.open() as f:
-            rows = []
-            for row in csv.DictReader(f):
-                try:
-                    rows.append({k: float(v) for k, v in row.items() if v not in (None, "")})
-                except ValueError:
-                    continue
-            return rows
-
-
-@dataclass
-class Run:
-    name: str
-    path: pathlib.Path
-    stages: list[Stage] = field(default_factory=list)
-
-
-def load_run(path: pathlib.Path) -> Run:
-    """Every stage directory (one holding ``stage.yaml``) of a run, in training order."""
-    run = Run(path.name, path)
-    for i, stage_yaml in enumerate(sorted(path.glob("*/stage.yaml"))):
-        config = yaml.safe_load(stage_yaml.read_text()) or {}
-        order = config.get("index", i)
-        run.stages.append(Stage(stage_yaml.parent.name, stage_yaml.parent, config, int(order) if isinstance(order, int) else i))
-    run.stages.sort(key=lambda s: s.order)
-    return run
-
-
-def classify(run: Run) -> dict[str, Stage]:
-    """Roles of a curriculum's stages: base, redundancy, smoothing, obstacles."""
-    roles: dict[str, Stage] = {}
-    for stage in run.stages:
-        w = stage.weights
-        if "base" not in roles and not any(w.get(k, 0) for k in ("joint_limits", "smoothness", "collision")):
-            roles["base"] = stage
-        elif stage.env == "PandaGraspObstacles" and "obstacles" not in roles:
-            roles["obstacles"] = stage
-        elif w.get("smoothness", 0) and "smoothing" not in roles:
-            roles["smoothing"] = stage
-        elif w.get("joint_limits", 0) and "redundancy" not in roles:
-            roles["redundancy"] = stage
-    return roles
 
 
 _EVALUATIONS: dict[str, dict] = {}
@@ -164,127 +99,214 @@ def _on(options: dict, distribution: dict) -> dict:
     return out
 
 
-def _sibling(root: pathlib.Path, key: str, exclude: pathlib.Path) -> Run | None:
-    """The sibling run whose name contains ``key``, preferring ``<this run>_...`` names."""
-    paths = [p for p in (root.iterdir() if root.exists() else []) if p.is_dir() and key in p.name]
-    paths.sort(key=lambda p: (not p.name.startswith(exclude.name + "_"), p.name))
-    for path in paths:
-        if path.resolve() != exclude.resolve():
-            run = load_run(path)
-            if run.stages:
-                return run
-    return None
+@dataclass
+class _Context:
+    """What every section of the report reads (and the lines and missing items it appends to)."""
+
+    run: Run
+    run_dir: pathlib.Path
+    root: pathlib.Path
+    fig_dir: pathlib.Path
+    roles: dict[str, Stage]
+    base: Stage | None
+    base_opts: dict[str, Any]
+    episodes: int
+    workers: int | None
+    seeds: str
+    lines: list[str]
+    missing: list[str]
+    obstacle_options: dict[str, Any] = field(default_factory=dict)
+    obstacle_tuned: dict | None = None
 
 
-def _curve_columns(rows: list[dict[str, float]]) -> tuple[str | None, str | None, str | None, str | None]:
-    """(timesteps, wall seconds, mean return, success rate) column names of a progress.csv."""
-    if not rows:
-        return None, None, None, None
-    keys = list(rows[0])
+def _table1(c: _Context) -> None:
+    """Table 1: objects."""
+    base, base_opts, episodes, workers, seeds, lines = c.base, c.base_opts, c.episodes, c.workers, c.seeds, c.lines
+    missing = c.missing
+    lines += [f"## Table 1: objects (base policy; {episodes} episodes a cell, {seeds})", "",
+              "Nominal: each object at its nominal spot with a uniform +-1 cm xy jitter (so that episodes differ), no joint noise. R: as above.", "",
+              "| object | nominal spot +-1 cm | R | paper (nominal) |", "|---|---|---|---|"]
+    if base is None or base.final is None:
+        missing.append("base policy (finished base stage)")
+    for obj in OBJECTS:
+        nominal = _eval(base, obj, _on(base_opts, NOMINAL_JITTER), episodes, workers)
+        robust = _eval(base, obj, _on(base_opts, R_OPTIONS), episodes, workers)
+        lines.append(f"| {obj} | {_pct(nominal)} | {_pct(robust)} | {PAPER['table1'][obj]} |")
+    lines.append("")
 
-    def pick(*needles: str) -> str | None:
-        for needle in needles:
-            for k in keys:
-                if needle in k.lower():
-                    return k
-        return None
 
-    return pick("timestep", "steps"), pick("wall", "time", "sec"), pick("return", "reward"), pick("success_rate", "success")
+def _table2(c: _Context) -> None:
+    """Table 2: variations."""
+    base, base_opts, episodes, workers, seeds, lines = c.base, c.base_opts, c.episodes, c.workers, c.seeds, c.lines
+    lines += [f"## Table 2: varied starts, nominal cube (base policy; {episodes} episodes a cell, {seeds})", "",
+              "| variation | ours | paper |", "|---|---|---|"]
+    noise = _eval(base, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)
+    sideways = _eval(base, "PandaGraspCube", _on(base_opts, {"object_xy_range": [0.0, 0.08]}), episodes, workers)
+    robust_cube = _eval(base, "PandaGraspCube", _on(base_opts, R_OPTIONS), episodes, workers)
+    lines.append(f"| robot joint noise 2% (cube at its nominal spot) | {_pct(noise)} | {PAPER['table2']['robot joint noise 2%']} |")
+    lines.append(f"| cube uniform in +-8 cm sideways (no joint noise) | {_pct(sideways)} | {PAPER['table2']['cube +-8 cm']} |")
+    lines.append(f"| R: +-8 cm x +-8 cm and 2% joint noise | {_pct(robust_cube)} | - |")
+    lines.append("")
 
 
-def _plot_curves(curves: dict[str, list[dict[str, float]]], path: pathlib.Path, x: str) -> bool:
-    import matplotlib
+def _seeds(c: _Context) -> None:
+    """Further training seeds of the base stage (runs/<run>/seed_<k>/base)."""
+    run_dir, base, base_opts, episodes, workers, seeds = c.run_dir, c.base, c.base_opts, c.episodes, c.workers, c.seeds
+    lines = c.lines
+    others = sorted(p for p in run_dir.glob("seed_*/base") if (p / "stage.yaml").is_file())
+    if others:
+        lines += [f"## Base stage, every training seed ({episodes} episodes a cell, {seeds})", "",
+                  "| training seed | " + " | ".join(f"{o} on R" for o in OBJECTS) + " | cube, 2% noise |", "|---" * (len(OBJECTS) + 2) + "|"]
+        for stage in [base] + [Stage(p.parent.name + "/base", p, yaml.safe_load((p / "stage.yaml").read_text()) or {}) for p in others]:
+            if stage is None:
+                continue
+            cells = [_pct(_eval(stage, obj, _on(base_opts, R_OPTIONS), episodes, workers)) for obj in OBJECTS]
+            cells.append(_pct(_eval(stage, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)))
+            lines.append(f"| {stage.config.get('seed', '?')} (`{stage.name}`) | " + " | ".join(cells) + " |")
+        lines.append("")
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    drawn = False
-    for label, rows in curves.items():
-        cs, cw, cr, cu = _curve_columns(rows)
-        cx = cs if x == "steps" else cw
-        if not rows or cx is None:
+def _sweep(c: _Context) -> None:
+    """A Ray sweep's aggregate over seeds (rs_panda_grasp.sweep), when the run has one."""
+    run_dir, lines = c.run_dir, c.lines
+    aggregate = run_dir / "aggregate.md"
+    if aggregate.is_file():
+        body = aggregate.read_text().splitlines()
+        lines += ["## Across training seeds (`python -m rs_panda_grasp.sweep`)", ""] + body[1:] + [""]
+
+
+def _table3(c: _Context) -> None:
+    """Table 3: adaptation."""
+    run_dir, root, base, base_opts, episodes = c.run_dir, c.root, c.base, c.base_opts, c.episodes
+    workers, lines, missing = c.workers, c.lines, c.missing
+    lines += ["## Table 3: adaptation by fine-tuning", "", "| variable | base policy | adapted policy | retraining | paper base / adapted / time |", "|---|---|---|---|---|"]
+    for key, label in (("offset10", "cube +10 cm"), ("offset20", "cube +20 cm"), ("moving", "cube 100 mm/s")):
+        found = sibling(root, key, run_dir)
+        adapted = found.stages[-1] if found else None
+        if adapted is None:
+            missing.append(f"adaptation run *{key}* under {root}")
+            lines.append(f"| {label} | missing | missing | missing | {' / '.join(PAPER['table3'][label])} |")
             continue
-        xs = [r.get(cx, math.nan) + r.get("_offset_" + x, 0.0) for r in rows]
-        style = dict(label=label, marker="o" if len(rows) < 30 else None, ms=3)
-        if cr:
-            axes[0].plot(xs, [r.get(cr, math.nan) for r in rows], **style)
-        if cu:
-            line = axes[1].plot(xs, [r.get(cu, math.nan) for r in rows], **style)[0]
-            q0 = [r.get("q0_success_rate", math.nan) for r in rows]
-            if any(not math.isnan(v) for v in q0) and any(r.get("q0_episodes", 0) != r.get("episodes", 0) for r in rows):
-                # warm-started training: the success of episodes that began at q0 is the one evaluation sees
-                axes[1].plot(xs, q0, ls="--", color=line.get_color(), label=f"{label}, from q0", ms=3)
-        drawn = True
-    for ax, title in zip(axes, ("mean episode return", "training success rate")):
-        ax.set_xlabel("environment steps" if x == "steps" else "wall-clock seconds")
-        ax.set_title(title)
-        ax.grid(alpha=0.3)
-        if drawn:
-            ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return drawn
+        env = adapted.env
+        opts = {**base_opts, **split_options(adapted.config.get("env_options") or {})[0]}
+        before = _eval(base, env, opts, episodes, workers)
+        after = _eval(adapted, env, opts, episodes, workers)
+        rows = adapted.curve()
+        _, cw, _, _ = curve_columns(rows)
+        minutes = f"{rows[-1][cw] / 60:.0f} min" if rows and cw else "missing"
+        lines.append(f"| {label} | {_pct(before)} | {_pct(after)} | {minutes} | {' / '.join(PAPER['table3'][label])} |")
+    lines.append("")
 
 
-def chained_curves(run: Run) -> dict[str, list[dict[str, float]]]:
-    """A curriculum's stage curves laid end to end (steps and wall-clock), as in the paper's Fig. 3."""
-    out: dict[str, list[dict[str, float]]] = {}
-    steps_offset = wall_offset = 0.0
-    for stage in run.stages:
-        rows = stage.curve()
-        cs, cw, _, _ = _curve_columns(rows)
-        for r in rows:
-            r["_offset_steps"], r["_offset_wall"] = steps_offset, wall_offset
-        out[f"{run.name}/{stage.name} ({stage.algo})"] = rows
-        if rows and cs:
-            steps_offset += max(r[cs] for r in rows)
-        if rows and cw:
-            wall_offset += max(r[cw] for r in rows)
-    return out
+def _fig7(c: _Context) -> None:
+    """Fig. 7: joint limits."""
+    fig_dir, roles, base, base_opts, episodes, workers = c.fig_dir, c.roles, c.base, c.base_opts, c.episodes, c.workers
+    seeds, lines, missing = c.seeds, c.lines, c.missing
+    lines += ["## Fig. 7: steps with a joint inside the 15% limit band", ""]
+    red = roles.get("redundancy")
+    smooth = roles.get("smoothing")
+    tune_env = base.env if base else "PandaGraspCube"
+    tune_opts = _on(base_opts, R_OPTIONS)
+    r_base = _eval(base, tune_env, tune_opts, episodes, workers)
+    r_red = _eval(red, tune_env, tune_opts, episodes, workers)
+    r_smooth = _eval(smooth, tune_env, tune_opts, episodes, workers)
+    lines += [f"Fine-tuning stages on R ({tune_env}, {episodes} episodes a cell, {seeds}); targets: success >= 95%, "
+              "band <= 2% of steps (redundancy), mean |qddot| and torque smoothness <= 50% of the base's (smoothing).", "",
+              "| policy | success | steps with a joint in the band | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |", "|---|---|---|---|---|"]
+    for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth)):
+        if result:
+            lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
+    lines.append("")
+    if r_base and r_red:
+        plot_bars(
+            {"base": r_base["joint_limit_step_percent_per_joint"], "redundancy-tuned": r_red["joint_limit_step_percent_per_joint"]},
+            fig_dir / "fig7_joint_limits.png",
+            "% of steps in the 15% band",
+        )
+        lines += ["![joint limits](report/fig7_joint_limits.png)", "",
+                  f"Any joint in the band: base {r_base['joint_limit_step_percent']:.1f}% of steps, redundancy-tuned {r_red['joint_limit_step_percent']:.1f}% (paper: 0% after tuning).", ""]
+    else:
+        missing.append("Fig. 7 (base and redundancy stages)")
+        lines += ["missing: needs finished base and redundancy stages", ""]
 
 
-def _plot_bars(values: dict[str, list[float]], path: pathlib.Path, ylabel: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    fig, ax = plt.subplots(figsize=(7, 3.4))
-    width = 0.8 / max(1, len(values))
-    for i, (label, ys) in enumerate(values.items()):
-        ax.bar(np.arange(1, 8) + (i - (len(values) - 1) / 2) * width, ys, width, label=label)
-    ax.set_xlabel("joint")
-    ax.set_ylabel(ylabel)
-    ax.set_xticks(range(1, 8))
-    ax.legend()
-    ax.grid(alpha=0.3, axis="y")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+def _figs8_9(c: _Context) -> None:
+    """Figs. 8-9: smoothing."""
+    fig_dir, base, base_opts, lines, missing = c.fig_dir, c.base, c.base_opts, c.lines, c.missing
+    smooth = c.roles.get("smoothing")
+    lines += ["## Figs. 8-9: joint velocities and torques over an episode", ""]
+    t_base = _eval(base, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
+    t_smooth = _eval(smooth, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
+    if t_base and t_smooth:
+        traces = {"base": t_base["trace"], "smoothing-tuned": t_smooth["trace"]}
+        plot_traces(traces, "torque", fig_dir / "fig8_torques.png", "commanded torque (N m)", 1 / 250)
+        plot_traces(traces, "joint_velocity", fig_dir / "fig9_joint_velocities.png", "joint velocity (rad/s)", 1 / 250)
+        lines += ["![torques](report/fig8_torques.png)", "", "![velocities](report/fig9_joint_velocities.png)", "",
+                  f"One episode, nominal cube (seed {REPORT_SEED}): torque smoothness (mean |tau_t - tau_t-1|) base {t_base['torque_smoothness']:.4f}, "
+                  f"smoothing-tuned {t_smooth['torque_smoothness']:.4f} N m; mean |qddot| {t_base['mean_abs_qacc']:.3f} vs {t_smooth['mean_abs_qacc']:.3f} rad/s^2.", ""]
+    else:
+        missing.append("Figs. 8-9 (base and smoothing stages)")
+        lines += ["missing: needs finished base and smoothing stages", ""]
 
 
-def _plot_traces(traces: dict[str, Any], key: str, path: pathlib.Path, ylabel: str, dt: float) -> None:
-    import matplotlib
+def _obstacles(c: _Context) -> None:
+    """Obstacles."""
+    roles, base, base_opts, episodes, workers, seeds = c.roles, c.base, c.base_opts, c.episodes, c.workers, c.seeds
+    lines, missing = c.lines, c.missing
+    lines += ["## Obstacle avoidance (Section 5.2.3)", ""]
+    obst = roles.get("obstacles")
+    o_opts = _on(base_opts, {"joint_noise": 0.02})
+    o_base = _eval(base, "PandaGraspObstacles", o_opts, episodes, workers)
+    o_tuned = _eval(obst, "PandaGraspObstacles", o_opts, episodes, workers)
+    if o_base and o_tuned:
+        lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {seeds}; target: >= 95% success and no episode with a collision.", "",
+                  "| policy | success | episodes with collision |", "|---|---|---|",
+                  f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
+                  f"| obstacle-tuned | {_pct(o_tuned)} | {o_tuned['episodes_with_collision']}/{o_tuned['episodes']} |", "",
+                  "Paper: the base policy lifts but collides; the tuned one lifts without collisions.", ""]
+    else:
+        missing.append("obstacle comparison (base and obstacles stages)")
+        lines += ["missing: needs finished base and obstacles stages", ""]
+    c.obstacle_options, c.obstacle_tuned = o_opts, o_tuned
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(traces), figsize=(5 * len(traces), 3.4), sharey=True, squeeze=False)
-    for ax, (label, trace) in zip(axes[0], traces.items()):
-        data = trace[key]
-        for j in range(data.shape[1]):
-            ax.plot([dt * (t + 1) for t in range(data.shape[0])], data[:, j], label=f"joint {j + 1}", lw=1)
-        ax.set_title(label)
-        ax.set_xlabel("time (s)")
-        ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel(ylabel)
-    axes[0][-1].legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+def _curves(c: _Context) -> None:
+    """Learning curves."""
+    run, run_dir, root, fig_dir, lines, missing = c.run, c.run_dir, c.root, c.fig_dir, c.lines, c.missing
+    lines += ["## Learning curves (Figs. 5-6, 10-15)", ""]
+    curves = chained_curves(run)
+    sac = sibling(root, "sac", run_dir)
+    if sac:
+        curves.update(chained_curves(sac))
+    else:
+        missing.append(f"SAC run (*sac*) under {root} for the PPO/SAC overlay")
+    if plot_curves(curves, fig_dir / "curves_steps.png", "steps"):
+        plot_curves(curves, fig_dir / "curves_wall.png", "wall")
+        lines += ["![against steps](report/curves_steps.png)", "", "![against wall-clock](report/curves_wall.png)", ""]
+    else:
+        missing.append("learning curves (progress.csv)")
+        lines += ["missing: no progress.csv found", ""]
+
+
+def _one_shot(c: _Context) -> None:
+    """One-shot."""
+    run, run_dir, root, fig_dir, episodes, workers = c.run, c.run_dir, c.root, c.fig_dir, c.episodes, c.workers
+    lines, missing = c.lines, c.missing
+    o_opts, o_tuned = c.obstacle_options, c.obstacle_tuned
+    lines += ["## One-shot training with all penalties (Section 5.3)", ""]
+    one = sibling(root, "one_shot", run_dir)
+    if one and one.stages:
+        r_one = _eval(one.stages[-1], "PandaGraspObstacles", o_opts, episodes, workers)
+        r_cur = o_tuned
+        if plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
+            lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
+        lines += [f"One-shot final policy on the obstacle scene: {_pct(r_one)}; curriculum's final: {_pct(r_cur)}. Paper: one-shot fails to lift after 11.5M steps.", ""]
+    else:
+        missing.append(f"one-shot run (*one_shot*) under {root}")
+        lines += ["missing", ""]
+
+
+_SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _one_shot)
 
 
 def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None) -> pathlib.Path:
@@ -310,164 +332,14 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
               "grasped with the object lifted `lift_height` (0.1 m) above rest. Intervals are 95% Wilson intervals over distinct episodes. "
               "**R** = object xy uniform in +-8 cm x +-8 cm around its nominal spot and 2% joint noise.", ""]
     # Every evaluation keeps the base stage's horizon and reward weights (so returns compare).
-    base_opts = dict((base.config.get("env_options") or {}) if base else {})
-    base_opts.pop("scripted_start", None)  # training-only warm starts: evaluate from the task's start
+    base_opts, _ = split_options((base.config.get("env_options") or {}) if base else {})  # no training warm start
     base_opts.pop("objects", None)
-
-    # Table 1: objects
-    lines += [f"## Table 1: objects (base policy; {episodes} episodes a cell, {seeds})", "",
-              "Nominal: each object at its nominal spot with a uniform +-1 cm xy jitter (so that episodes differ), no joint noise. R: as above.", "",
-              "| object | nominal spot +-1 cm | R | paper (nominal) |", "|---|---|---|---|"]
-    if base is None or base.final is None:
-        missing.append("base policy (finished base stage)")
-    for obj in OBJECTS:
-        nominal = _eval(base, obj, _on(base_opts, NOMINAL_JITTER), episodes, workers)
-        robust = _eval(base, obj, _on(base_opts, R_OPTIONS), episodes, workers)
-        lines.append(f"| {obj} | {_pct(nominal)} | {_pct(robust)} | {PAPER['table1'][obj]} |")
-    lines.append("")
-
-    # Table 2: variations
-    lines += [f"## Table 2: varied starts, nominal cube (base policy; {episodes} episodes a cell, {seeds})", "",
-              "| variation | ours | paper |", "|---|---|---|"]
-    noise = _eval(base, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)
-    sideways = _eval(base, "PandaGraspCube", _on(base_opts, {"object_xy_range": [0.0, 0.08]}), episodes, workers)
-    robust_cube = _eval(base, "PandaGraspCube", _on(base_opts, R_OPTIONS), episodes, workers)
-    lines.append(f"| robot joint noise 2% (cube at its nominal spot) | {_pct(noise)} | {PAPER['table2']['robot joint noise 2%']} |")
-    lines.append(f"| cube uniform in +-8 cm sideways (no joint noise) | {_pct(sideways)} | {PAPER['table2']['cube +-8 cm']} |")
-    lines.append(f"| R: +-8 cm x +-8 cm and 2% joint noise | {_pct(robust_cube)} | - |")
-    lines.append("")
-
-    # Further training seeds of the base stage (runs/<run>/seed_<k>/base)
-    others = sorted(p for p in run_dir.glob("seed_*/base") if (p / "stage.yaml").is_file())
-    if others:
-        lines += [f"## Base stage, every training seed ({episodes} episodes a cell, {seeds})", "",
-                  "| training seed | " + " | ".join(f"{o} on R" for o in OBJECTS) + " | cube, 2% noise |", "|---" * (len(OBJECTS) + 2) + "|"]
-        for stage in [base] + [Stage(p.parent.name + "/base", p, yaml.safe_load((p / "stage.yaml").read_text()) or {}) for p in others]:
-            if stage is None:
-                continue
-            cells = [_pct(_eval(stage, obj, _on(base_opts, R_OPTIONS), episodes, workers)) for obj in OBJECTS]
-            cells.append(_pct(_eval(stage, "PandaGraspCube", _on(base_opts, {"joint_noise": 0.02}), episodes, workers)))
-            lines.append(f"| {stage.config.get('seed', '?')} (`{stage.name}`) | " + " | ".join(cells) + " |")
-        lines.append("")
-
-    # A Ray sweep's aggregate over seeds (rs_panda_grasp.sweep), when the run has one
-    aggregate = run_dir / "aggregate.md"
-    if aggregate.is_file():
-        body = aggregate.read_text().splitlines()
-        lines += ["## Across training seeds (`python -m rs_panda_grasp.sweep`)", ""] + body[1:] + [""]
-
-    # Table 3: adaptation
-    lines += ["## Table 3: adaptation by fine-tuning", "", "| variable | base policy | adapted policy | retraining | paper base / adapted / time |", "|---|---|---|---|---|"]
-    for key, label in (("offset10", "cube +10 cm"), ("offset20", "cube +20 cm"), ("moving", "cube 100 mm/s")):
-        sibling = _sibling(root, key, run_dir)
-        adapted = sibling.stages[-1] if sibling else None
-        if adapted is None:
-            missing.append(f"adaptation run *{key}* under {root}")
-            lines.append(f"| {label} | missing | missing | missing | {' / '.join(PAPER['table3'][label])} |")
-            continue
-        env = adapted.env
-        opts = {**base_opts, **(adapted.config.get("env_options") or {})}
-        opts.pop("scripted_start", None)
-        before = _eval(base, env, opts, episodes, workers)
-        after = _eval(adapted, env, opts, episodes, workers)
-        rows = adapted.curve()
-        _, cw, _, _ = _curve_columns(rows)
-        minutes = f"{rows[-1][cw] / 60:.0f} min" if rows and cw else "missing"
-        lines.append(f"| {label} | {_pct(before)} | {_pct(after)} | {minutes} | {' / '.join(PAPER['table3'][label])} |")
-    lines.append("")
-
-    # Fig. 7: joint limits
-    lines += ["## Fig. 7: steps with a joint inside the 15% limit band", ""]
-    red = roles.get("redundancy")
-    smooth = roles.get("smoothing")
-    tune_env = base.env if base else "PandaGraspCube"
-    tune_opts = _on(base_opts, R_OPTIONS)
-    r_base = _eval(base, tune_env, tune_opts, episodes, workers)
-    r_red = _eval(red, tune_env, tune_opts, episodes, workers)
-    r_smooth = _eval(smooth, tune_env, tune_opts, episodes, workers)
-    lines += [f"Fine-tuning stages on R ({tune_env}, {episodes} episodes a cell, {seeds}); targets: success >= 95%, "
-              "band <= 2% of steps (redundancy), mean |qddot| and torque smoothness <= 50% of the base's (smoothing).", "",
-              "| policy | success | steps with a joint in the band | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |", "|---|---|---|---|---|"]
-    for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth)):
-        if result:
-            lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
-    lines.append("")
-    if r_base and r_red:
-        _plot_bars(
-            {"base": r_base["joint_limit_step_percent_per_joint"], "redundancy-tuned": r_red["joint_limit_step_percent_per_joint"]},
-            fig_dir / "fig7_joint_limits.png",
-            "% of steps in the 15% band",
-        )
-        lines += ["![joint limits](report/fig7_joint_limits.png)", "",
-                  f"Any joint in the band: base {r_base['joint_limit_step_percent']:.1f}% of steps, redundancy-tuned {r_red['joint_limit_step_percent']:.1f}% (paper: 0% after tuning).", ""]
-    else:
-        missing.append("Fig. 7 (base and redundancy stages)")
-        lines += ["missing: needs finished base and redundancy stages", ""]
-
-    # Figs. 8-9: smoothing
-    lines += ["## Figs. 8-9: joint velocities and torques over an episode", ""]
-    t_base = _eval(base, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
-    t_smooth = _eval(smooth, "PandaGraspCube", _on(base_opts, {}), 1, 1, trace=True)
-    if t_base and t_smooth:
-        traces = {"base": t_base["trace"], "smoothing-tuned": t_smooth["trace"]}
-        _plot_traces(traces, "torque", fig_dir / "fig8_torques.png", "commanded torque (N m)", 1 / 250)
-        _plot_traces(traces, "joint_velocity", fig_dir / "fig9_joint_velocities.png", "joint velocity (rad/s)", 1 / 250)
-        lines += ["![torques](report/fig8_torques.png)", "", "![velocities](report/fig9_joint_velocities.png)", "",
-                  f"One episode, nominal cube (seed {REPORT_SEED}): torque smoothness (mean |tau_t - tau_t-1|) base {t_base['torque_smoothness']:.4f}, "
-                  f"smoothing-tuned {t_smooth['torque_smoothness']:.4f} N m; mean |qddot| {t_base['mean_abs_qacc']:.3f} vs {t_smooth['mean_abs_qacc']:.3f} rad/s^2.", ""]
-    else:
-        missing.append("Figs. 8-9 (base and smoothing stages)")
-        lines += ["missing: needs finished base and smoothing stages", ""]
-
-    # Obstacles
-    lines += ["## Obstacle avoidance (Section 5.2.3)", ""]
-    obst = roles.get("obstacles")
-    o_opts = _on(base_opts, {"joint_noise": 0.02})
-    o_base = _eval(base, "PandaGraspObstacles", o_opts, episodes, workers)
-    o_tuned = _eval(obst, "PandaGraspObstacles", o_opts, episodes, workers)
-    if o_base and o_tuned:
-        lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {seeds}; target: >= 95% success and no episode with a collision.", "",
-                  "| policy | success | episodes with collision |", "|---|---|---|",
-                  f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
-                  f"| obstacle-tuned | {_pct(o_tuned)} | {o_tuned['episodes_with_collision']}/{o_tuned['episodes']} |", "",
-                  "Paper: the base policy lifts but collides; the tuned one lifts without collisions.", ""]
-    else:
-        missing.append("obstacle comparison (base and obstacles stages)")
-        lines += ["missing: needs finished base and obstacles stages", ""]
-
-    # Learning curves
-    lines += ["## Learning curves (Figs. 5-6, 10-15)", ""]
-    curves = chained_curves(run)
-    sac = _sibling(root, "sac", run_dir)
-    if sac:
-        curves.update(chained_curves(sac))
-    else:
-        missing.append(f"SAC run (*sac*) under {root} for the PPO/SAC overlay")
-    if _plot_curves(curves, fig_dir / "curves_steps.png", "steps"):
-        _plot_curves(curves, fig_dir / "curves_wall.png", "wall")
-        lines += ["![against steps](report/curves_steps.png)", "", "![against wall-clock](report/curves_wall.png)", ""]
-    else:
-        missing.append("learning curves (progress.csv)")
-        lines += ["missing: no progress.csv found", ""]
-
-    # One-shot
-    lines += ["## One-shot training with all penalties (Section 5.3)", ""]
-    one = _sibling(root, "one_shot", run_dir)
-    if one and one.stages:
-        r_one = _eval(one.stages[-1], "PandaGraspObstacles", o_opts, episodes, workers)
-        r_cur = o_tuned
-        if _plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
-            lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
-        lines += [f"One-shot final policy on the obstacle scene: {_pct(r_one)}; curriculum's final: {_pct(r_cur)}. Paper: one-shot fails to lift after 11.5M steps.", ""]
-    else:
-        missing.append(f"one-shot run (*one_shot*) under {root}")
-        lines += ["missing", ""]
-
+    c = _Context(run, run_dir, root, fig_dir, roles, base, base_opts, episodes, workers, seeds, lines, missing)
+    for section in _SECTIONS:
+        section(c)
     lines += ["## Missing", ""] + ([f"- {m}" for m in missing] or ["- nothing"]) + [""]
     report = run_dir / "REPORT.md"
-    tmp = report.with_suffix(".md.tmp")
-    tmp.write_text("\n".join(lines))
-    tmp.replace(report)
+    atomic_write_text(report, "\n".join(lines))
     (fig_dir / "missing.json").write_text(json.dumps(missing, indent=2))
     return report
 

@@ -180,28 +180,23 @@ def nominal_hand_rotation(env: PandaGraspEnv) -> np.ndarray:
 
 
 def run_scripted_episode(env: PandaGraspEnv, policy: ScriptedGrasp | None = None, steps: int | None = None) -> dict:
-    """Run one scripted episode through ``env.step``; returns success and contact statistics."""
+    """Run one scripted episode through ``env.step`` (robosuite's path); returns success and contact statistics."""
+    from rs_panda_grasp.rollout import run_episode
+
     policy = policy or ScriptedGrasp()
-    env.reset()
-    policy.reset(env)
-    steps = steps or env.horizon
-    successes, max_height, collisions, first_success = 0, 0.0, 0, None
-    info: dict = {}
-    for t in range(steps):
-        _, _, done, info = env.step(policy())
-        successes += int(info["success"])
-        collisions += int(info["collision"])
-        max_height = max(max_height, info["object_height"])
-        if info["success"] and first_success is None:
-            first_success = t
-        if done:
-            break
+    seen = {"max_height": 0.0, "collisions": 0}
+
+    def watch(step) -> None:
+        seen["collisions"] += int(step.info["collision"])
+        seen["max_height"] = max(seen["max_height"], step.info["object_height"])
+
+    episode = run_episode(env, policy, max_steps=steps, on_step=watch, robosuite_step=True)
     return {
-        "success": successes > 0,
-        "success_steps": successes,
-        "first_success_step": first_success,
-        "max_object_height": max_height,
-        "collision_steps": collisions,
+        "success": episode.success,
+        "success_steps": episode.success_steps,
+        "first_success_step": episode.first_success,
+        "max_object_height": seen["max_height"],
+        "collision_steps": seen["collisions"],
         "final_stage": policy.stage,
-        "final_info": info,
+        "final_info": episode.info or {},
     }

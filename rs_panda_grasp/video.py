@@ -6,7 +6,8 @@
 
 CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
 of ``scripted``, ``random``, ``zero``. With ``--env`` omitted, a checkpoint's own training
-env and options are used. Headless by default (``MUJOCO_GL`` chosen on import, see
+env and options are used (its training warm start, a front-end option, is not: the video shows
+the task from its own start). Headless by default (``MUJOCO_GL`` chosen on import, see
 :mod:`rs_panda_grasp.rendering`); ``--viewer`` uses robosuite's on-screen renderer.
 The policy runs at 250 Hz; ``--frame-skip 10`` keeps every 10th step, so 25 fps is real time.
 """
@@ -18,12 +19,16 @@ import os
 import pathlib
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
 import rs_panda_grasp  # noqa: F401  (chooses MUJOCO_GL, registers tasks)
+from rs_panda_grasp.files import atomic_file
+from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.policies import Policy, load, parse_env_options
 from rs_panda_grasp.rendering import render_error_hint
+from rs_panda_grasp.rollout import Step, run_episode
 
 
 def caption(frame: np.ndarray, text: str, ok: bool) -> np.ndarray:
@@ -74,7 +79,6 @@ def record(
     their errors need no GL; a context that cannot be made raises ``RuntimeError`` with
     :func:`~rs_panda_grasp.rendering.render_error_hint`.
     """
-    import robosuite
     from robosuite.utils import binding_utils
 
     path = pathlib.Path(path)
@@ -84,7 +88,7 @@ def record(
         raise ValueError(f"output {path} must end in .mp4 or .gif")
     options = dict(env_options or {})
     options.update(has_offscreen_renderer=False, seed=seed)
-    env = robosuite.make(env_name, robots="Panda", **options)
+    env = make_task(env_name, options)
     try:
         if camera not in env.sim.model.camera_names:
             raise ValueError(f"unknown camera {camera!r}; cameras: {', '.join(env.sim.model.camera_names)}")
@@ -98,56 +102,47 @@ def record(
         raise
     path.parent.mkdir(parents=True, exist_ok=True)
     frames, successes, t0 = 0, [], time.perf_counter()
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    writer = _writer(tmp, fps)
+
+    def write_frame(episode: int, step: Step, writer: Any) -> None:
+        nonlocal frames
+        if step.t % frame_skip == 0 or step.done:
+            try:
+                frame = env.sim.render(width=width, height=height, camera_name=camera)[::-1]
+            except Exception as error:  # no GL context: name the missing package
+                raise RuntimeError(render_error_hint(error)) from error
+            if show_caption:
+                info = step.info
+                text = f"ep {episode + 1} step {step.t + 1:3d}  {info['phase']}" + ("  SUCCESS" if info["success"] else "")
+                frame = caption(frame, text, info["success"])
+            writer.append_data(frame)
+            frames += 1
+
+    def write_video(tmp: pathlib.Path) -> None:
+        writer = _writer(tmp, fps)
+        try:
+            for episode in range(episodes):
+                result = run_episode(env, policy, seed + episode, max_steps=max_steps,
+                                     on_step=lambda step: write_frame(episode, step, writer))
+                successes.append(result.success)
+        finally:
+            writer.close()
+
     try:
-        for episode in range(episodes):
-            env.rng = np.random.default_rng(seed + episode)
-            env.reset()
-            policy.reset(env)
-            obs = env.state_vector().copy()
-            success_steps = 0
-            steps = max_steps or env.horizon
-            for t in range(steps):
-                obs, _, terminated, truncated, info = env.step_vector(policy(obs))
-                success_steps += int(info["success"])
-                if t % frame_skip == 0 or terminated or truncated:
-                    try:
-                        frame = env.sim.render(width=width, height=height, camera_name=camera)[::-1]
-                    except Exception as error:  # no GL context: name the missing package
-                        raise RuntimeError(render_error_hint(error)) from error
-                    if show_caption:
-                        text = f"ep {episode + 1} step {t + 1:3d}  {info['phase']}" + ("  SUCCESS" if info["success"] else "")
-                        frame = caption(frame, text, info["success"])
-                    writer.append_data(frame)
-                    frames += 1
-                if terminated or truncated:
-                    break
-            successes.append(success_steps > 0)
+        atomic_file(path, write_video)
     finally:
-        writer.close()
         env.close()
-    os.replace(tmp, path)
     return {"path": str(path), "frames": frames, "successes": successes, "seconds": time.perf_counter() - t0}
 
 
 def view(env_name: str, policy: Policy, env_options: dict | None, episodes: int, seed: int, camera: str) -> None:
     """On-screen playback with robosuite's own viewer (needs a display)."""
-    import robosuite
-
     if not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
         raise RuntimeError("--viewer needs a display (DISPLAY is not set); write a video with -o instead")
     options = dict(env_options or {})
     options.update(has_renderer=True, render_camera=camera, seed=seed)
-    env = robosuite.make(env_name, robots="Panda", **options)
+    env = make_task(env_name, options)
     for _ in range(episodes):
-        env.reset()
-        policy.reset(env)
-        obs, done = env.state_vector().copy(), False
-        while not done:
-            _, _, done, _ = env.step(policy(obs))
-            obs = env.state_vector().copy()
-            env.render()
+        run_episode(env, policy, robosuite_step=True, on_step=lambda step: env.render())
     env.close()
 
 
@@ -172,7 +167,6 @@ def main(argv: list[str] | None = None) -> int:
         policy = load(args.checkpoint)
         env_name = args.env or getattr(policy, "env_name", None) or "PandaGraspCube"
         options = dict(getattr(policy, "env_options", {}) if not args.env else {})
-        options["scripted_start"] = 0.0  # show the task from its own start, not a training warm start
         options.update(parse_env_options(args.env_option))
         if args.viewer:
             view(env_name, policy, options, args.episodes, args.seed, args.camera)

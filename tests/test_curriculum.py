@@ -22,7 +22,7 @@ import yaml
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.save_util import load_from_zip_file
 
-import rs_panda_grasp.train as train_module
+import rs_panda_grasp.training.models as train_module
 from rs_panda_grasp.config import load_config, make_stage
 from rs_panda_grasp.curriculum import main
 from rs_panda_grasp.gym_env import GraspGymEnv
@@ -573,7 +573,7 @@ def test_scripted_start_schedule_reaches_the_envs_during_training(tmp_path, monk
 
     def reset(self, **kwargs):
         result = real_reset(self, **kwargs)
-        seen.setdefault(id(self), []).append((self.env.scripted_start, self.env.scripted_start_taken))
+        seen.setdefault(id(self), []).append((self.scripted_start, self.scripted_start_taken))
         return result
 
     monkeypatch.setattr(GraspGymEnv, "reset", reset)

@@ -1,6 +1,12 @@
 """Task variants, one small file per object family; importing registers them in robosuite."""
 
-from rs_panda_grasp.tasks.base import GYM_WRAPPER_KEYS, PAPER_Q0, STATE_DIM, STATE_LAYOUT, PandaGraspEnv
+from rs_panda_grasp.tasks.base import (
+    GYM_WRAPPER_KEYS,
+    PAPER_Q0,
+    STATE_DIM,
+    STATE_LAYOUT,
+    PandaGraspEnv,
+)
 from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
 from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES, PandaGraspAnyObject
@@ -8,7 +14,7 @@ from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
 from rs_panda_grasp.tasks.obstacles import PandaGraspObstacles
 from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
 
-#: Every registered task, by robosuite name.
+#: The shipped tasks, by robosuite name.
 TASKS = {
     cls.__name__: cls
     for cls in (
@@ -22,6 +28,15 @@ TASKS = {
     )
 }
 
+
+
+def registered_tasks() -> dict[str, type]:
+    """Every env in robosuite's registry that is a grasp task (the shipped ones and any user subclass), by name."""
+    from robosuite.environments.base import REGISTERED_ENVS
+
+    return {k: v for k, v in REGISTERED_ENVS.items() if isinstance(v, type) and issubclass(v, PandaGraspEnv)}
+
+
 __all__ = [
     "GYM_WRAPPER_KEYS",
     "OBJECT_FAMILIES",
@@ -29,6 +44,7 @@ __all__ = [
     "STATE_DIM",
     "STATE_LAYOUT",
     "TASKS",
+    "registered_tasks",
     "PandaGraspAnyObject",
     "PandaGraspCube",
     "PandaGraspCylinder",

@@ -20,10 +20,9 @@ controller (``PAPER_JOINT_VELOCITY``), which tests use to check the two paths ag
 
 from __future__ import annotations
 
-import inspect
 import math
 from collections import OrderedDict
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import mujoco
@@ -35,118 +34,45 @@ from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
 from robosuite.utils.observables import Observable, sensor
 
-from rs_panda_grasp import rewards as R
 from rs_panda_grasp.controllers.joint_velocity import (
-    DEFAULT_FRICTION_SMOOTHING,
-    DEFAULT_MAX_JOINT_VELOCITY,
-    PAPER_KV,
     JointVelocityLaw,
     finger_targets,
     index_or_slice,
     paper_controller_config,
 )
-
-#: The authors' initial joint configuration (also robosuite's Panda default).
-PAPER_Q0: tuple[float, ...] = (0.0, math.pi / 16, 0.0, -math.pi / 2 - math.pi / 3, 0.0, math.pi - 0.2, math.pi / 4)
-
-#: Layout of the 46-dim state (paper Eq. 8, in the order of the authors' code).
-#: Quaternions are robosuite's (x, y, z, w); velocities are world-frame, at the grip site.
-STATE_LAYOUT: "OrderedDict[str, slice]" = OrderedDict(
-    [
-        ("joint_pos_sin", slice(0, 7)),
-        ("joint_pos_cos", slice(7, 14)),
-        ("joint_vel", slice(14, 21)),
-        ("gripper_qpos", slice(21, 23)),
-        ("eef_pos", slice(23, 26)),
-        ("eef_quat", slice(26, 30)),
-        ("eef_linvel", slice(30, 33)),
-        ("eef_angvel", slice(33, 36)),
-        ("object_pos", slice(36, 39)),
-        ("object_quat", slice(39, 43)),
-        ("gripper_to_object_pos", slice(43, 46)),
-    ]
+from rs_panda_grasp.tasks import state as S
+from rs_panda_grasp.tasks.options import PAPER_PHYSICS_TIMESTEP, PAPER_Q0, TaskOptions
+from rs_panda_grasp.tasks.scoring import LIFTED_HEIGHT, GraspScoring
+from rs_panda_grasp.tasks.state import (
+    ACTION_DIM,
+    ARM_DOF,
+    GRIPPER,
+    GYM_WRAPPER_KEYS,
+    OBJECT_KEYS,
+    OPEN_FINGER_QPOS,
+    PROPRIO_KEYS,
+    STATE_DIM,
+    STATE_LAYOUT,
 )
-STATE_DIM = 46
-#: Keys that make robosuite's GymWrapper produce exactly our vector. (Its default key order puts
-#: ``object-state`` first: the same 46 numbers with the object block leading.)
-GYM_WRAPPER_KEYS = ["robot0_proprio-state", "object-state"]
-PROPRIO_KEYS = tuple(list(STATE_LAYOUT)[:8])
-OBJECT_KEYS = tuple(list(STATE_LAYOUT)[8:])
 
-#: An object this far (m) above its rest height counts as lifted off its support: a collision of
-#: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
-LIFTED_HEIGHT = 0.01
-#: MuJoCo physics step (s): the paper's 500 Hz. ``deploy_check`` runs 1 ms, the Panda's 1 kHz.
-PAPER_PHYSICS_TIMESTEP = 0.002
-#: Objects must start at least this far (m) inside the table edge.
-_TABLE_EDGE_MARGIN = 0.05
+__all__ = [
+    "ACTION_DIM", "GYM_WRAPPER_KEYS", "LIFTED_HEIGHT", "OBJECT_KEYS", "PAPER_PHYSICS_TIMESTEP", "PAPER_Q0",
+    "PROPRIO_KEYS", "STATE_DIM", "STATE_LAYOUT", "PandaGraspEnv",
+]
+
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
-
-_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
-_WARNING_INDEX = np.array([int(w) for w in _WARNINGS])
-
-# Options of ManipulationEnv that users may still pass through (rendering, cameras, seed...).
-_PASSTHROUGH = {
-    name
-    for name in inspect.signature(ManipulationEnv.__init__).parameters
-    if name not in {"self", "robots", "controller_configs", "gripper_types", "base_types", "env_configuration"}
-}
+_OPTION_ATTRIBUTES = (
+    "object_xy", "object_offset", "object_xy_range", "joint_noise", "distance_scale", "velocity_radius", "lift_switch_distance",
+    "lift_height", "joint_limit_tolerance", "contact_geoms", "terminate_on_success", "lean_step", "physics_timestep", "initial_qpos",
+)
 
 
-def _xy_option(name: str, value: Any) -> np.ndarray:
-    """Parse an (x, y) option (tuple or YAML list) into a finite float array, naming the option on error."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be two numbers (x, y) in metres, got {value!r}") from None
-    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be two finite numbers (x, y) in metres, got {value!r}")
-    return arr
-
-
-class PandaGraspEnv(ManipulationEnv):
+class PandaGraspEnv(GraspScoring, ManipulationEnv):
     """A Panda grasps an object on a table and lifts it, driven by the paper's joint-velocity controller.
 
-    Args (all keyword):
-        robots: must be ``"Panda"`` (the gains and state are the Panda's).
-        object_xy: nominal (x, y) of the object on the table, metres, world frame.
-        object_offset: (dx, dy) metres added to the nominal position every episode: the paper's
-            fixed displacements (+-8 cm in Table 2, +10 cm and +20 cm in Table 3).
-        object_xy_range: (rx, ry) metres: each episode the object starts uniformly at random in
-            [-rx, rx] x [-ry, ry] around the (offset) nominal position. Default (0, 0).
-        joint_noise: initial-joint noise as a fraction of each joint's range (paper: 2%, Table 2):
-            q_i = q0_i + u_i * joint_noise * (high_i - low_i), u_i ~ U(-1, 1) independently per
-            joint, then clipped to stay 1e-3 rad inside the joint limits. Default 0.
-        reward: term name -> weight (see :mod:`rs_panda_grasp.rewards`); default the paper's baseline.
-        distance_scale: s in r_d = 1 - tanh(s d). Default 10 (the authors' code): with the paper's
-            s = 1, r_d changes by only 0.025 between 2.5 cm and contact, so the last few centimetres
-            of the approach (the part that decides a grasp) are barely rewarded; s = 10 gives 0.25.
-        velocity_radius: r_v counts only within this distance of the object (paper: 8 cm).
-        lift_switch_distance: grip-site distance that switches to the lift phase (paper: 2.5 cm).
-        lift_height: success needs the object this far above its rest height (paper: 0.1 m).
-        joint_limit_tolerance: a joint is "near a limit" when min(q - low, high - q) is below this
-            fraction of its range high - low (paper: 15%; see ``rewards.joint_limit_proximity``).
-        contact_geoms: which geoms make "a finger touches the object" (contact and success):
-            ``"pads"`` (default), the two fingertip pads, i.e. the inner faces; or ``"fingers"``,
-            any finger geom. With whole fingers a PPO probe learned to press the open fingers'
-            outsides against the cube: "both fingers touching" on 402 of 600 steps with the
-            gripper fully open and nothing lifted. Pads need the object between the fingers.
-        scripted_start: probability that an episode starts where the scripted grasp
-            (:mod:`rs_panda_grasp.scripted`) has brought the scene after k steps, k drawn uniformly
-            from ``scripted_start_steps`` (default [0, 400]): a reverse curriculum for learning,
-            so that grasping and lifting states are visited from the start of training. The
-            episode then runs its full horizon from there. Default 0 (the paper's fixed start);
-            evaluation always uses 0.
-        terminate_on_success: end the episode at the first successful step. Default False: the
-            paper runs fixed 600-step episodes and reports the number of steps with success.
-        kv, max_joint_velocity, friction_smoothing: controller parameters (see the controller).
-        physics_timestep: MuJoCo's step, seconds (default 0.002, the paper's 500 Hz); it must divide
-            the policy interval. 0.001 runs the controller at the real Panda's 1 kHz (deploy_check).
-        lean_step: use the lean step path (default) or robosuite's ``Robot.control`` path.
-        initial_qpos: the robot's initial joints (default: the authors' q0).
-        control_freq, horizon, hard_reset, seed, has_offscreen_renderer, ...: as in robosuite,
-            with the paper's defaults (250 Hz policy, 600 steps) and ``hard_reset=False``.
+    Its options (all keyword) are :class:`~rs_panda_grasp.tasks.options.TaskOptions`, where each is
+    documented and checked, plus robosuite's own ``ManipulationEnv`` options and a subclass's extra ones.
     """
 
     #: Subclasses set a short description (README table) and may override the object position.
@@ -157,120 +83,30 @@ class PandaGraspEnv(ManipulationEnv):
     table_offset = (0.0, 0.0, 0.8)
     use_object_obs = True  # robosuite's GymWrapper asks; the object block is always observed
 
-    def __init__(
-        self,
-        robots: str | Sequence[str] = "Panda",
-        *,
-        object_xy: Sequence[float] | None = None,
-        object_offset: Sequence[float] = (0.0, 0.0),
-        object_xy_range: Sequence[float] = (0.0, 0.0),
-        joint_noise: float = 0.0,
-        reward: Mapping[str, float] | None = None,
-        distance_scale: float = 10.0,
-        velocity_radius: float = 0.08,
-        lift_switch_distance: float = 0.025,
-        lift_height: float = 0.1,
-        joint_limit_tolerance: float = 0.15,
-        contact_geoms: str = "pads",
-        scripted_start: float = 0.0,
-        scripted_start_steps: Sequence[int] = (0, 400),
-        terminate_on_success: bool = False,
-        kv: Sequence[float] = PAPER_KV,
-        max_joint_velocity: float | Sequence[float] = DEFAULT_MAX_JOINT_VELOCITY,
-        friction_smoothing: float = DEFAULT_FRICTION_SMOOTHING,
-        lean_step: bool = True,
-        physics_timestep: float = PAPER_PHYSICS_TIMESTEP,
-        initial_qpos: Sequence[float] = PAPER_Q0,
-        control_freq: float = 250,
-        horizon: int = 600,
-        hard_reset: bool = False,
-        has_renderer: bool = False,
-        has_offscreen_renderer: bool = False,
-        use_camera_obs: bool = False,
-        **robosuite_kwargs: Any,
-    ) -> None:
-        unknown = sorted(set(robosuite_kwargs) - _PASSTHROUGH - set(self._extra_option_names()))
-        if unknown:
-            valid = sorted(set(inspect.signature(PandaGraspEnv.__init__).parameters) - {"self", "robosuite_kwargs"})
-            valid += sorted(_PASSTHROUGH - set(valid)) + sorted(self._extra_option_names())
-            raise TypeError(
-                f"{type(self).__name__}: unknown option(s) {', '.join(map(repr, unknown))}; valid options: {', '.join(valid)}"
-            )
-        extra = {k: robosuite_kwargs.pop(k) for k in list(robosuite_kwargs) if k in self._extra_option_names()}
-        robot_list = [robots] if isinstance(robots, str) else list(robots)
-        if robot_list != ["Panda"]:
-            raise ValueError(f"{type(self).__name__} supports robots='Panda' only, got {robots!r}")
-        self.object_xy = _xy_option("object_xy", self.default_object_xy if object_xy is None else object_xy)
-        self.object_offset = _xy_option("object_offset", object_offset)
-        self.object_xy_range = _xy_option("object_xy_range", object_xy_range)
-        if np.any(self.object_xy_range < 0):
-            raise ValueError(f"object_xy_range must be non-negative (rx, ry), got {object_xy_range!r}")
-        reach = np.abs(self.object_xy + self.object_offset) + self.object_xy_range
-        half_table = 0.5 * np.array(self.table_full_size[:2]) - _TABLE_EDGE_MARGIN
-        if np.any(reach > half_table):
-            raise ValueError(
-                f"object_xy + object_offset +- object_xy_range reaches (x, y) = +-{reach.round(3).tolist()} m, "
-                f"off the table (|x|, |y| must stay within {half_table.round(3).tolist()} m)"
-            )
-        if isinstance(joint_noise, bool) or not isinstance(joint_noise, (int, float)) or not 0.0 <= joint_noise < 0.5:
-            raise ValueError(f"joint_noise must be a fraction of the joint range in [0, 0.5), got {joint_noise!r}")
-        self.joint_noise = float(joint_noise)
-        self.reward_weights = R.validate_weights(R.BASELINE_WEIGHTS if reward is None else reward)
-        for name, value in (
-            ("distance_scale", distance_scale),
-            ("velocity_radius", velocity_radius),
-            ("lift_switch_distance", lift_switch_distance),
-            ("lift_height", lift_height),
-        ):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a positive number, got {value!r}")
-        if not 0.0 <= joint_limit_tolerance < 0.5:
-            raise ValueError(f"joint_limit_tolerance must be in [0, 0.5), got {joint_limit_tolerance!r}")
-        self.distance_scale = float(distance_scale)
-        self.velocity_radius = float(velocity_radius)
-        self.lift_switch_distance = float(lift_switch_distance)
-        self.lift_height = float(lift_height)
-        self.joint_limit_tolerance = float(joint_limit_tolerance)
-        if contact_geoms not in ("pads", "fingers"):
-            raise ValueError(f"contact_geoms must be 'pads' or 'fingers', got {contact_geoms!r}")
-        self.contact_geoms = contact_geoms
-        if not (isinstance(scripted_start, (int, float)) and 0.0 <= scripted_start <= 1.0):
-            raise ValueError(f"scripted_start must be a probability in [0, 1], got {scripted_start!r}")
-        steps = tuple(scripted_start_steps)
-        if len(steps) != 2 or not all(isinstance(k, int) and k >= 0 for k in steps) or steps[0] > steps[1]:
-            raise ValueError(f"scripted_start_steps must be [min, max] non-negative integers, got {scripted_start_steps!r}")
-        self.scripted_start = float(scripted_start)
-        self.scripted_start_steps = steps
-        self.scripted_start_taken = 0
-        self.terminate_on_success = bool(terminate_on_success)
-        self.lean_step = bool(lean_step)
-        substeps = (1.0 / control_freq) / physics_timestep if physics_timestep > 0 else 0.0
-        if not (isinstance(physics_timestep, (int, float)) and physics_timestep > 0 and abs(substeps - round(substeps)) < 1e-9 and round(substeps) >= 1):
-            raise ValueError(
-                f"physics_timestep must be a positive number of seconds that divides the policy interval 1/control_freq "
-                f"= {1.0 / control_freq:g} s, got {physics_timestep!r}"
-            )
-        self.physics_timestep = float(physics_timestep)
-        self.initial_qpos = np.array(initial_qpos, dtype=np.float64)
-        if self.initial_qpos.shape != (7,):
-            raise ValueError(f"initial_qpos must have 7 entries, got {len(self.initial_qpos)}")
-        self._controller_params = dict(kv=kv, max_joint_velocity=max_joint_velocity, friction_smoothing=friction_smoothing)
+    def __init__(self, robots: str | Sequence[str] = "Panda", **options: Any) -> None:
+        opts, extra = TaskOptions.parse(
+            type(self).__name__, robots, options, self._extra_option_names(), self.default_object_xy, self.table_full_size
+        )
+        self.options = opts
+        for name in _OPTION_ATTRIBUTES:  # the validated options the hooks read, as attributes
+            setattr(self, name, getattr(opts, name))
+        self.reward_weights = opts.reward
+        self._controller_params = opts.controller_params()
         self._configure_extra(**extra)
-        controller_config = paper_controller_config(**self._controller_params)
         self._law: JointVelocityLaw | None = None
         self._last_info: dict[str, Any] = {}
         super().__init__(
-            robots=robot_list,
-            controller_configs=controller_config,
+            robots=["Panda"],
+            controller_configs=paper_controller_config(**self._controller_params),
             gripper_types="default",
             initialization_noise={"magnitude": 0.0, "type": "uniform"},
-            control_freq=control_freq,
-            horizon=horizon,
-            hard_reset=hard_reset,
-            has_renderer=has_renderer,
-            has_offscreen_renderer=has_offscreen_renderer,
-            use_camera_obs=use_camera_obs,
-            **robosuite_kwargs,
+            control_freq=opts.control_freq,
+            horizon=opts.horizon,
+            hard_reset=opts.hard_reset,
+            has_renderer=opts.has_renderer,
+            has_offscreen_renderer=opts.has_offscreen_renderer,
+            use_camera_obs=opts.use_camera_obs,
+            **opts.robosuite_kwargs,
         )
 
     def initialize_time(self, control_freq: float) -> None:
@@ -422,7 +258,7 @@ class PandaGraspEnv(ManipulationEnv):
         d = self.sim.data
         if self.joint_noise > 0:
             span = self._joint_high - self._joint_low
-            q = self.initial_qpos + self.rng.uniform(-1.0, 1.0, 7) * self.joint_noise * span
+            q = self.initial_qpos + self.rng.uniform(-1.0, 1.0, ARM_DOF) * self.joint_noise * span
             d.qpos[self._arm_qpos] = np.clip(
                 q, self._joint_low + _JOINT_NOISE_LIMIT_MARGIN, self._joint_high - _JOINT_NOISE_LIMIT_MARGIN
             )
@@ -432,7 +268,7 @@ class PandaGraspEnv(ManipulationEnv):
         d.qpos[self._object_qpos : self._object_qpos + 3] = [xy[0], xy[1], z]
         d.qpos[self._object_qpos + 3 : self._object_qpos + 7] = self._object_reset_quat()
         d.qvel[self._object_qvel : self._object_qvel + 6] = 0.0
-        d.qpos[self._finger_qpos] = [0.04, -0.04]  # fingers open, matching the open command at rest
+        d.qpos[self._finger_qpos] = OPEN_FINGER_QPOS  # fingers open, matching the open command at rest
         self._reset_scene()
         self.object_rest_z = z
         self._law.reset()
@@ -440,24 +276,17 @@ class PandaGraspEnv(ManipulationEnv):
         self._warning_count = self._count_warnings()
         self._last_info = {}
 
-    def reset(self):
-        """robosuite's reset, then (with probability ``scripted_start``) a scripted warm start."""
-        observations = super().reset()
-        if self.scripted_start > 0.0 and self.rng.uniform() < self.scripted_start:
-            from rs_panda_grasp.scripted import ScriptedGrasp
+    def advance_unscored(self, action: np.ndarray) -> None:
+        """One policy step of control and physics before the episode's first step: not counted, not scored.
 
-            k = int(self.rng.integers(self.scripted_start_steps[0], self.scripted_start_steps[1] + 1))
-            script = ScriptedGrasp()
-            script.reset(self)
-            for _ in range(k):
-                self._advance(script())
-            self.scripted_start_taken = k
-            self._law.reset_to(self._law.ref_goal)
-            self._warning_count = self._count_warnings()
-            observations = self._get_observations(force_update=True)
-        else:
-            self.scripted_start_taken = 0
-        return observations
+        For a warm start (the gymnasium front end's ``scripted_start``); call :meth:`start_episode_here` after the last.
+        """
+        self._advance(action)
+
+    def start_episode_here(self) -> None:
+        """Make the current state the episode's start: the controller holds it, warnings count from here."""
+        self._law.reset_to(self._law.ref_goal)
+        self._warning_count = self._count_warnings()
 
     def _reset_scene(self) -> None:
         """Place scene objects at reset (subclasses); ``self.object_start_xy`` is this episode's object spot."""
@@ -471,62 +300,31 @@ class PandaGraspEnv(ManipulationEnv):
         """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
         m, d, s = self._mj_model, self._mj_data, self._state
         q = d.qpos[self._arm_qpos_sel]
-        np.sin(q, out=s[0:7])
-        np.cos(q, out=s[7:14])
-        s[14:21] = d.qvel[self._arm_dof_sel]
-        s[21:23] = d.qpos[self._finger_qpos_sel]
-        s[23:26] = d.site_xpos[self._grip_site]
+        np.sin(q, out=s[S.SIN])
+        np.cos(q, out=s[S.COS])
+        s[S.QVEL] = d.qvel[self._arm_dof_sel]
+        s[S.FINGERS] = d.qpos[self._finger_qpos_sel]
+        s[S.EEF] = d.site_xpos[self._grip_site]
         mujoco.mju_mat2Quat(self._quat_wxyz, d.site_xmat[self._grip_site])
-        s[26:29] = self._quat_wxyz[1:]
-        s[29] = self._quat_wxyz[0]
+        s[S.EEF_QUAT_XYZ] = self._quat_wxyz[1:]
+        s[S.EEF_QUAT_W] = self._quat_wxyz[0]
         mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._grip_site, self._vel6, 0)
-        s[30:33] = self._vel6[3:]
-        s[33:36] = self._vel6[:3]
-        s[36:39] = d.xpos[self._object_body]
+        s[S.LINVEL] = self._vel6[3:]
+        s[S.ANGVEL] = self._vel6[:3]
+        s[S.OBJECT] = d.xpos[self._object_body]
         xq = d.xquat[self._object_body]
-        s[39:42] = xq[1:]
-        s[42] = xq[0]
-        s[43:46] = s[23:26] - s[36:39]
+        s[S.OBJECT_QUAT_XYZ] = xq[1:]
+        s[S.OBJECT_QUAT_W] = xq[0]
+        s[S.TO_OBJECT] = s[S.EEF] - s[S.OBJECT]
         return s
-
-    def finger_contacts(self) -> tuple[bool, bool]:
-        """(left, right): whether each finger touches the object, from MuJoCo's contact list.
-
-        Each geom carries a code (left finger 1, right finger 2, object 4); a contact's two codes
-        sum to 5 exactly for left-finger/object and to 6 for right-finger/object, so one
-        ``bincount`` over the contact list answers both.
-        """
-        d = self._mj_data
-        if d.ncon == 0:
-            return False, False
-        sums = self._contact_code[d.contact.geom].sum(axis=1)
-        counts = np.bincount(sums, minlength=7)
-        return bool(counts[5]), bool(counts[6])
-
-    def obstacle_collision(self, object_lifted: bool) -> tuple[str, str] | None:
-        """The first (geom, geom) pair where the robot, or the lifted object, touches an obstacle."""
-        d = self._mj_data
-        if d.ncon == 0 or not self._has_obstacles:
-            return None
-        g1 = d.contact.geom1
-        g2 = d.contact.geom2
-        hitter = self._is_robot | (self._is_object if object_lifted else False)
-        hits = (self._is_obstacle[g1] & hitter[g2]) | (self._is_obstacle[g2] & hitter[g1])
-        if not hits.any():
-            return None
-        i = int(np.flatnonzero(hits)[0])
-        return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
-
-    def _count_warnings(self) -> int:
-        number = self._mj_data.warning.number  # one array read, not three struct lookups
-        return int(number[_WARNING_INDEX].sum())
 
     # ----------------------------------------------------------------- stepping
     def _validate_action(self, action: Any) -> np.ndarray:
         a = np.asarray(action, dtype=np.float64)
-        if a.shape != (8,):
+        if a.shape != (ACTION_DIM,):
             raise ValueError(
-                f"{type(self).__name__}: action must have shape (8,) (7 joint velocities + 1 gripper), got shape {a.shape}"
+                f"{type(self).__name__}: action must have shape ({ACTION_DIM},) ({ARM_DOF} joint velocities + 1 gripper), "
+                f"got shape {a.shape}"
             )
         # a finite sum proves every entry finite (cheap); only a non-finite sum needs the full check
         if not math.isfinite(float(np.add.reduce(a))) and not np.all(np.isfinite(a)):
@@ -537,8 +335,8 @@ class PandaGraspEnv(ManipulationEnv):
     def _advance(self, action: np.ndarray) -> None:
         """One policy step of control and physics on the lean path."""
         d, law = self._mj_data, self._law
-        law.set_goal(action[:7])
-        grip = min(1.0, max(-1.0, float(action[7])))  # finger_targets, with its constants precomputed
+        law.set_goal(action[:ARM_DOF])
+        grip = min(1.0, max(-1.0, float(action[GRIPPER])))  # finger_targets, with its constants precomputed
         d.ctrl[self._finger_act] = self._finger_closed + (0.5 * (1.0 - grip)) * self._finger_span
         law.step_physics(self._mj_model, d)
         self._advance_scene()
@@ -593,78 +391,6 @@ class PandaGraspEnv(ManipulationEnv):
             or info["sim_unstable"]
         )
         return reward, self.done, info
-
-    def reward(self, action=None) -> float:
-        """Weighted reward of the current state (robosuite hook)."""
-        return self._evaluate(np.zeros(8) if action is None else np.asarray(action, dtype=np.float64))[0]
-
-    def _check_success(self) -> bool:
-        """Both fingers touch the object and it is ``lift_height`` above its rest height."""
-        left, right = self.finger_contacts()
-        return bool(left and right and self.object_height() > self.lift_height)
-
-    @property
-    def reward_scale(self) -> float:
-        """Largest per-step reward of the current weights (robosuite's GymWrapper reads it)."""
-        lift = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.LIFT and w > 0)
-        reach = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.REACH and w > 0)
-        return float(max(lift, reach))
-
-    def object_height(self) -> float:
-        """Object height above its rest height, metres."""
-        return float(self._mj_data.xpos[self._object_body][2] - self.object_rest_z)
-
-    def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
-        d = self._mj_data
-        unstable = self._count_warnings() > self._warning_count or not bool(np.isfinite(d.qacc).all())
-        s = self.state_vector()
-        dx, dy, dz = s[43:46].tolist()
-        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-        left, right = self.finger_contacts()
-        height = self.object_height()
-        success = bool(left and right and height > self.lift_height)
-        phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
-        grip = float(action[7])
-        q = d.qpos[self._arm_qpos_sel]
-        near_limit = R.joint_limit_proximity(q, self._joint_low, self._joint_high, self.joint_limit_tolerance)
-        qacc = d.qacc[self._arm_dof_sel]
-        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
-        r_d = R.distance_reward(distance, self.distance_scale)
-        r_v = R.velocity_reward(s[30:36], distance, self.velocity_radius)
-        terms = {
-            "reach_distance": r_d,
-            "reach_velocity": r_v,
-            "reach_gripper_open": R.gripper_open_reward(grip),
-            "lift_distance": r_d,
-            "lift_velocity": r_v,
-            "lift_gripper_close": R.gripper_close_reward(grip),
-            "lift_contact": R.contact_reward(left, right),
-            "lift_success": R.success_reward(success),
-            "lift_height": R.lift_height_reward(left and right, height, self.lift_height),
-            "joint_limits": R.joint_limit_penalty(near_limit),
-            "smoothness": R.smoothness_penalty(qacc),
-            "collision": R.collision_penalty(collision is not None),
-        }
-        total, gated = R.combine(terms, self.reward_weights, phase)
-        if unstable or not math.isfinite(total):
-            total = 0.0
-        info = {
-            "terms": gated,
-            "phase": phase,
-            "success": success,
-            "left_finger_contact": left,
-            "right_finger_contact": right,
-            "grasped": bool(left and right),
-            "distance": distance,
-            "object_height": height,
-            "joints_near_limit": near_limit,  # a fresh array every step
-            "mean_abs_qacc": float(np.add.reduce(np.abs(qacc))) / len(qacc),
-            "collision": collision is not None,
-            "collision_pair": collision,
-            "sim_unstable": bool(unstable),
-        }
-        self._last_info = info
-        return float(total), info
 
 
 # The base is abstract: keep it out of robosuite's registry (its metaclass registers every subclass).

@@ -41,8 +41,6 @@ def render_task(name: str, width: int = 320, height: int = 240) -> np.ndarray:
     """The task's scene at reset as an upright RGB array."""
     import robosuite
 
-    import rs_panda_grasp  # noqa: F401
-
     env = robosuite.make(name, robots="Panda", has_offscreen_renderer=True)
     try:
         env.reset()

@@ -36,9 +36,9 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize
 
-from rs_panda_grasp.config import squash_mode
-from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.gym_env import GraspGymEnv, split_options
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+from rs_panda_grasp.training.sections import squash_mode
 
 #: Labels are clipped to this magnitude: atanh(0.97) = 2.1 keeps the squashed mean finite.
 LABEL_CLIP = 0.97
@@ -165,7 +165,7 @@ def pretrain(
     policy = model.policy
     rng = np.random.default_rng(stage_config["seed"])
     th.manual_seed(stage_config["seed"])
-    options = {**stage_config["env_options"], "scripted_start": 0.0}
+    options, _ = split_options(stage_config["env_options"])  # the task's own starts: no warm start
     env = GraspGymEnv(task=stage_config["env"], **options)
     t0 = time.perf_counter()
     observations: list[np.ndarray] = []

@@ -1,0 +1,67 @@
+"""Atomic output: a file or folder is either complete or absent, never half written.
+
+Everything is written under a temporary name in the same folder (so the rename stays on one file
+system) and moved into place with ``os.replace``. This is the one place that does it: checkpoints,
+stage files, JSON results, exported policies, videos and reports all come through here.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+
+def atomic_file(path: str | Path, write: Callable[[Path], Any]) -> None:
+    """``write(tmp)`` to a temporary file beside ``path`` (same suffix), then rename it over ``path``.
+
+    The temporary file gets the permissions a plain ``open`` would give (not ``mkstemp``'s 0600).
+    """
+    path = Path(path)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".tmp-{path.stem}.", suffix=path.suffix, dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically."""
+    atomic_file(path, lambda tmp: tmp.write_text(text))
+
+
+def atomic_write_json(path: str | Path, data: Any, make_parents: bool = False) -> None:
+    """Write ``data`` as indented JSON (one trailing newline) to ``path`` atomically."""
+    path = Path(path)
+    if make_parents:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, json.dumps(data, indent=2) + "\n")
+
+
+def atomic_dir(path: Path, fill: Callable[[Path], None]) -> None:
+    """Let ``fill`` write a folder under a temporary name, then rename it to ``path`` (must not exist)."""
+    if path.exists():
+        raise FileExistsError(f"{path} exists; finished output is never overwritten")
+    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    fill(tmp)
+    os.replace(tmp, path)
+
+
+def remove_leftovers(*folders: Path) -> None:
+    """Delete temporary files and folders (``.tmp-*``) that a killed writer left in ``folders``."""
+    for folder in folders:
+        for leftover in folder.glob(".tmp-*"):
+            shutil.rmtree(leftover) if leftover.is_dir() else leftover.unlink()

@@ -1,0 +1,131 @@
+"""What a step is worth: contacts, collisions, success and the weighted reward terms of a grasp task.
+
+A mixin of :class:`~rs_panda_grasp.tasks.base.PandaGraspEnv`: it reads the MuJoCo ids and masks
+that the task's ``_setup_references`` caches, and writes nothing but ``_last_info``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from rs_panda_grasp import rewards as R
+from rs_panda_grasp.tasks.state import ACTION_DIM, EEF_VELOCITY, GRIPPER, STATE_LAYOUT
+
+#: An object this far (m) above its rest height counts as lifted off its support: a collision of
+#: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
+LIFTED_HEIGHT = 0.01
+
+_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
+_WARNING_INDEX = np.array([int(w) for w in _WARNINGS])
+_TO_OBJECT = STATE_LAYOUT["gripper_to_object_pos"]
+
+
+class GraspScoring:
+    """Contacts, success and reward of the current MuJoCo state (robosuite's ``reward`` and ``_check_success`` hooks)."""
+
+    def finger_contacts(self) -> tuple[bool, bool]:
+        """(left, right): whether each finger touches the object, from MuJoCo's contact list.
+
+        Each geom carries a code (left finger 1, right finger 2, object 4); a contact's two codes
+        sum to 5 exactly for left-finger/object and to 6 for right-finger/object, so one
+        ``bincount`` over the contact list answers both.
+        """
+        d = self._mj_data
+        if d.ncon == 0:
+            return False, False
+        sums = self._contact_code[d.contact.geom].sum(axis=1)
+        counts = np.bincount(sums, minlength=7)
+        return bool(counts[5]), bool(counts[6])
+
+    def obstacle_collision(self, object_lifted: bool) -> tuple[str, str] | None:
+        """The first (geom, geom) pair where the robot, or the lifted object, touches an obstacle."""
+        d = self._mj_data
+        if d.ncon == 0 or not self._has_obstacles:
+            return None
+        g1 = d.contact.geom1
+        g2 = d.contact.geom2
+        hitter = self._is_robot | (self._is_object if object_lifted else False)
+        hits = (self._is_obstacle[g1] & hitter[g2]) | (self._is_obstacle[g2] & hitter[g1])
+        if not hits.any():
+            return None
+        i = int(np.flatnonzero(hits)[0])
+        return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
+
+    def _count_warnings(self) -> int:
+        number = self._mj_data.warning.number  # one array read, not three struct lookups
+        return int(number[_WARNING_INDEX].sum())
+
+    def reward(self, action=None) -> float:
+        """Weighted reward of the current state (robosuite hook)."""
+        return self._evaluate(np.zeros(ACTION_DIM) if action is None else np.asarray(action, dtype=np.float64))[0]
+
+    def _check_success(self) -> bool:
+        """Both fingers touch the object and it is ``lift_height`` above its rest height."""
+        left, right = self.finger_contacts()
+        return bool(left and right and self.object_height() > self.lift_height)
+
+    @property
+    def reward_scale(self) -> float:
+        """Largest per-step reward of the current weights (robosuite's GymWrapper reads it)."""
+        lift = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.LIFT and w > 0)
+        reach = sum(w for k, w in self.reward_weights.items() if R.TERM_PHASE[k] == R.REACH and w > 0)
+        return float(max(lift, reach))
+
+    def object_height(self) -> float:
+        """Object height above its rest height, metres."""
+        return float(self._mj_data.xpos[self._object_body][2] - self.object_rest_z)
+
+    def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
+        d = self._mj_data
+        unstable = self._count_warnings() > self._warning_count or not bool(np.isfinite(d.qacc).all())
+        s = self.state_vector()
+        dx, dy, dz = s[_TO_OBJECT].tolist()
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        left, right = self.finger_contacts()
+        height = self.object_height()
+        success = bool(left and right and height > self.lift_height)
+        phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
+        grip = float(action[GRIPPER])
+        q = d.qpos[self._arm_qpos_sel]
+        near_limit = R.joint_limit_proximity(q, self._joint_low, self._joint_high, self.joint_limit_tolerance)
+        qacc = d.qacc[self._arm_dof_sel]
+        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
+        r_d = R.distance_reward(distance, self.distance_scale)
+        r_v = R.velocity_reward(s[EEF_VELOCITY], distance, self.velocity_radius)
+        terms = {
+            "reach_distance": r_d,
+            "reach_velocity": r_v,
+            "reach_gripper_open": R.gripper_open_reward(grip),
+            "lift_distance": r_d,
+            "lift_velocity": r_v,
+            "lift_gripper_close": R.gripper_close_reward(grip),
+            "lift_contact": R.contact_reward(left, right),
+            "lift_success": R.success_reward(success),
+            "lift_height": R.lift_height_reward(left and right, height, self.lift_height),
+            "joint_limits": R.joint_limit_penalty(near_limit),
+            "smoothness": R.smoothness_penalty(qacc),
+            "collision": R.collision_penalty(collision is not None),
+        }
+        total, gated = R.combine(terms, self.reward_weights, phase)
+        if unstable or not math.isfinite(total):
+            total = 0.0
+        info = {
+            "terms": gated,
+            "phase": phase,
+            "success": success,
+            "left_finger_contact": left,
+            "right_finger_contact": right,
+            "grasped": bool(left and right),
+            "distance": distance,
+            "object_height": height,
+            "joints_near_limit": near_limit,  # a fresh array every step
+            "mean_abs_qacc": float(np.add.reduce(np.abs(qacc))) / len(qacc),
+            "collision": collision is not None,
+            "collision_pair": collision,
+            "sim_unstable": bool(unstable),
+        }
+        self._last_info = info
+        return float(total), info

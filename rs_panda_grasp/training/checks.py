@@ -1,0 +1,125 @@
+"""Value checks of config keys: each returns None when a value is fine, else what was expected."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Mapping
+from typing import Any
+
+Check = Callable[[Any], "str | None"]
+
+
+def is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def integer(minimum: int | None = None) -> Check:
+    def check(v: Any) -> str | None:
+        if isinstance(v, bool) or not isinstance(v, int):
+            return "an integer"
+        if minimum is not None and v < minimum:
+            return f"an integer >= {minimum}"
+        return None
+
+    return check
+
+
+def number(minimum: float | None = None, exclusive: bool = False) -> Check:
+    def check(v: Any) -> str | None:
+        if not is_number(v):
+            return "a number"
+        if minimum is not None and (v <= minimum if exclusive else v < minimum):
+            return f"a number {'>' if exclusive else '>='} {minimum}"
+        return None
+
+    return check
+
+
+def positive() -> Check:
+    return number(0.0, exclusive=True)
+
+
+def boolean(v: Any) -> str | None:
+    return None if isinstance(v, bool) else "true or false"
+
+
+def choice(options: tuple[str, ...]) -> Check:
+    return lambda v: None if v in options else f"one of {', '.join(options)}"
+
+
+def optional(check: Check) -> Check:
+    def wrapped(v: Any) -> str | None:
+        if v is None:
+            return None
+        problem = check(v)
+        return None if problem is None else f"{problem} or null"
+
+    return wrapped
+
+
+def layers(v: Any) -> str | None:
+    ok = isinstance(v, list) and all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in v)
+    return None if ok else "a list of positive integers (layer sizes)"
+
+
+def mapping(v: Any) -> str | None:
+    return None if isinstance(v, dict) else "a mapping"
+
+
+def string(v: Any) -> str | None:
+    return None if isinstance(v, str) and v else "a non-empty string"
+
+
+def probability(v: Any) -> str | None:
+    return None if is_number(v) and 0.0 <= v <= 1.0 else "a probability in [0, 1]"
+
+
+def squash(v: Any) -> str | None:
+    return None if v is True or v is False or v == "env" else "true, false or 'env'"
+
+
+def auto_or_positive(v: Any) -> str | None:
+    if isinstance(v, str) and (v == "auto" or re.fullmatch(r"auto_[0-9.eE+-]+", v)):
+        return None
+    return None if is_number(v) and v > 0 else "'auto', 'auto_<initial value>' or a positive number"
+
+
+def auto_or_number(v: Any) -> str | None:
+    return None if v == "auto" or is_number(v) else "'auto' or a number"
+
+
+#: ScriptedGrasp fields that pretraining sets itself (a teacher must be stateless and hold q0's hand rotation).
+TEACHER_FIXED = ("stateless", "hold_rotation")
+
+
+def teacher(v: Any) -> str | None:
+    """A mapping of numeric ScriptedGrasp fields (names and types checked against the dataclass)."""
+    import dataclasses
+
+    from rs_panda_grasp.scripted import ScriptedGrasp
+
+    if not isinstance(v, Mapping):
+        return "a mapping of ScriptedGrasp options"
+    fields = {f.name: f for f in dataclasses.fields(ScriptedGrasp) if f.name not in TEACHER_FIXED}
+    for key, value in v.items():
+        if key not in fields:
+            return f"ScriptedGrasp options (unknown {key!r}; valid: {', '.join(fields)})"
+        default = getattr(ScriptedGrasp, key)
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                return f"true or false for teacher.{key}"
+        elif not is_number(value):
+            return f"a number for teacher.{key}"
+    return None
+
+
+def type_problem(value: Any, check: Check) -> str | None:
+    """``check``'s verdict as a message: what was expected and what was given (with a YAML hint)."""
+    problem = check(value)
+    if problem is None:
+        return None
+    hint = ""
+    if isinstance(value, str) and re.fullmatch(r"[-+]?[0-9]+[eE][-+]?[0-9]+", value):
+        hint = f" (YAML reads {value} as a string; write it with a dot, e.g. {value.replace('e', '.0e', 1)})"
+    return f"expected {problem}, got {type(value).__name__} {value!r}{hint}"

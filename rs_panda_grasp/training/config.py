@@ -1,0 +1,314 @@
+"""Curriculum YAML: read, merge defaults, validate before anything is trained or written.
+
+A config file holds a run name, optional ``defaults`` merged into every stage, and an ordered list
+of ``stages``::
+
+    run: full                       # output folder: runs/<run>/ (default: the file's stem)
+    defaults: {...}                 # any stage key
+    stages:
+      - name: base
+        env: PandaGraspCube
+        env_options: {horizon: 600, reward: {reach_distance: 0.6, ...}}
+        timesteps: 10000000
+        ppo: {n_epochs: 5}
+      - {name: tuned, start_from: base, timesteps: 1000000, env_options: {reward: {joint_limits: 1.0}}}
+      - {name: sac, algo: sac, timesteps: 2000000, sac: {backend: sbx}}   # SAC on JAX (SBX, the sbx
+                                    #   extra; training/sac_sbx.py): ~1.5x SB3's SAC training rate here
+
+Every key a stage can set, with its default, check and doc, is a field of
+:mod:`rs_panda_grasp.training.sections` (``StageSection`` and its nested sections). Mappings merge
+key by key (a stage's ``env_options.reward`` adds to or overrides the defaults' weights term by
+term); scalars and lists replace. The ``reward`` mapping always starts from the paper's baseline
+weights (``rewards.BASELINE_WEIGHTS``): a stage names only what it adds or changes
+(``joint_limits: 1.0``), and a weight of 0 switches a term off.
+
+Every problem is reported as one line ``file: key: problem`` (:class:`ConfigError`); the CLI
+turns it into exit status 2.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from rs_panda_grasp.rewards import BASELINE_WEIGHTS
+from rs_panda_grasp.training import checks as C
+from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS
+from rs_panda_grasp.training.sections import (
+    PAPER_ROLLOUT_STEPS,
+    SECTIONS,
+    SELECTIONS,
+    VEC_ENVS,
+    NormalizeSection,
+    PolicySection,
+    PPOSection,
+    PretrainSection,
+    SACSection,
+    StageSection,
+    defaults,
+    schema,
+)
+
+ALGOS = tuple(ALGORITHMS)
+PPO_DEFAULTS = defaults(PPOSection)
+SAC_DEFAULTS = defaults(SACSection)
+POLICY_DEFAULTS = defaults(PolicySection)
+NORMALIZE_DEFAULTS = defaults(NormalizeSection)
+PRETRAIN_DEFAULTS = defaults(PretrainSection)
+STAGE_DEFAULTS = defaults(StageSection)
+NESTED_SCHEMAS = {key: schema(section) for key, section in SECTIONS.items()}
+STAGE_SCHEMA = schema(StageSection)
+TOP_KEYS = ("run", "defaults", "stages")
+NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+_teacher_problem = C.teacher  # pretrain.teacher: a mapping of ScriptedGrasp options
+
+__all__ = [
+    "ACTIVATIONS", "ALGOS", "CONFIGS_DIR", "NESTED_SCHEMAS", "NORMALIZE_DEFAULTS", "PAPER_ROLLOUT_STEPS",
+    "POLICY_DEFAULTS", "PPO_DEFAULTS", "PRETRAIN_DEFAULTS", "SAC_DEFAULTS", "SELECTIONS", "STAGE_DEFAULTS",
+    "STAGE_SCHEMA", "VEC_ENVS", "ConfigError", "Curriculum", "Stage", "deep_merge", "load_config",
+    "make_stage", "shipped_configs", "stage_yaml",
+]
+
+
+class ConfigError(Exception):
+    """A config problem, already phrased as one line ``file: key: problem``."""
+
+
+def _registered_tasks() -> dict[str, type]:
+    import rs_panda_grasp  # noqa: F401  (registers the tasks)
+    from rs_panda_grasp.tasks import registered_tasks
+
+    return registered_tasks()
+
+
+# ---------------------------------------------------------------------------- resolved stages
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One resolved stage: every key filled in, ``start_from`` split into its kind."""
+
+    index: int
+    config: dict[str, Any]  # the full resolved mapping, as written to stage.yaml
+    start_stage: str | None  # start_from naming an earlier stage
+    start_path: Path | None  # start_from naming a checkpoint (stage dir, final/, step_N/ or model.zip)
+
+    @property
+    def name(self) -> str:
+        return self.config["name"]
+
+    @property
+    def algo(self) -> str:
+        return self.config["algo"]
+
+    @property
+    def algo_params(self) -> dict[str, Any]:
+        return self.config[self.algo]
+
+    def n_steps(self) -> int:
+        """PPO steps per env per rollout: explicit ``n_steps`` or rollout_steps / n_envs, rounded."""
+        ppo = self.config["ppo"]
+        if ppo["n_steps"] is not None:
+            return int(ppo["n_steps"])
+        return max(1, round(ppo["rollout_steps"] / self.config["n_envs"]))
+
+
+@dataclass(frozen=True)
+class Curriculum:
+    path: Path
+    run: str
+    stages: list[Stage]
+
+
+def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` updated by ``override``; nested mappings merge key by key, anything else replaces."""
+    out = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _check_keys(where: str, mapping: Mapping[str, Any], schema: Mapping[str, Any], fail: Callable[[str, str], None]) -> None:
+    for key, value in mapping.items():
+        if key not in schema:
+            fail(f"{where}{key}", f"unknown key; valid keys: {', '.join(schema)}")
+        problem = C.type_problem(value, schema[key])
+        if problem:
+            fail(f"{where}{key}", problem)
+        if key in NESTED_SCHEMAS:
+            _check_keys(f"{where}{key}.", value, NESTED_SCHEMAS[key], fail)
+
+
+def _check_env_options(env: str, options: Mapping[str, Any]) -> str | None:
+    """Build the env once (and close it): the constructor rejects unknown or bad options."""
+    from rs_panda_grasp.gym_env import GraspGymEnv
+
+    try:
+        GraspGymEnv(task=env, **options).close()
+    except (TypeError, ValueError, AssertionError) as exc:
+        return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return None
+
+
+def _resolve(defaults: Mapping[str, Any], stage_raw: Mapping[str, Any], where: str, fail: Callable[[str, str], None]) -> dict[str, Any]:
+    """Built-in defaults, then the file's defaults, then the stage; keys in schema order (as in stage.yaml)."""
+    merged = deep_merge(deep_merge(STAGE_DEFAULTS, defaults), stage_raw)
+    cfg = {key: merged[key] for key in STAGE_SCHEMA if key in merged}
+    options = cfg["env_options"]
+    if "reward" in options and not isinstance(options["reward"], dict):
+        fail(f"{where}.env_options.reward", C.type_problem(options["reward"], C.mapping) or "")
+    options["reward"] = {**BASELINE_WEIGHTS, **options.get("reward", {})}
+    return cfg
+
+
+def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints: bool = True) -> Curriculum:
+    """Read and validate a curriculum file; raise :class:`ConfigError` on the first problem.
+
+    ``check_envs`` builds each distinct (env, env_options) once so that a bad option fails here
+    rather than after hours of earlier stages; ``check_checkpoints`` requires every ``start_from``
+    path to hold a loadable checkpoint now.
+    """
+    path = Path(path)
+
+    def fail(key: str, problem: str) -> None:
+        raise ConfigError(f"{path}: {key}: {problem}")
+
+    if not path.is_file():
+        fail("(file)", "no such config file")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        fail("(file)", "invalid YAML: " + " ".join(str(exc).split()))
+    if not isinstance(raw, dict):
+        fail("(file)", "expected a mapping with 'stages'")
+    for key in raw:
+        if key not in TOP_KEYS:
+            fail(str(key), f"unknown key; valid top-level keys: {', '.join(TOP_KEYS)}")
+    run = raw.get("run", path.stem)
+    if not isinstance(run, str) or not NAME_RE.fullmatch(run):
+        fail("run", f"expected a folder name (letters, digits, _ and -), got {run!r}")
+    defaults = raw.get("defaults") or {}
+    if not isinstance(defaults, dict):
+        fail("defaults", C.type_problem(defaults, C.mapping) or "")
+    if "name" in defaults:
+        fail("defaults.name", "a stage name cannot have a default")
+    _check_keys("defaults.", defaults, STAGE_SCHEMA, fail)
+    stages_raw = raw.get("stages")
+    if not isinstance(stages_raw, list) or not stages_raw:
+        fail("stages", "expected a non-empty list of stages")
+
+    tasks = _registered_tasks() if check_envs else {}
+    checked_envs: set[str] = set()
+    stages: list[Stage] = []
+    for i, stage_raw in enumerate(stages_raw):
+        where = f"stages[{i}]"
+        if not isinstance(stage_raw, dict):
+            fail(where, "expected a mapping")
+        _check_keys(f"{where}.", stage_raw, STAGE_SCHEMA, fail)
+        cfg = _resolve(defaults, stage_raw, where, fail)
+        name = cfg.get("name")
+        if name is None:
+            fail(f"{where}.name", "missing")
+        if not NAME_RE.fullmatch(name):
+            fail(f"{where}.name", f"expected a folder name (letters, digits, _ and -), got {name!r}")
+        if any(s.name == name for s in stages):
+            fail(f"{where}.name", f"duplicate stage name {name!r}")
+        if cfg["timesteps"] is None:
+            fail(f"{where}.timesteps", "missing")
+        if check_envs:
+            if cfg["env"] not in tasks:
+                fail(f"{where}.env", f"unknown env {cfg['env']!r}; registered tasks: {', '.join(sorted(tasks))}")
+            key = repr((cfg["env"], sorted(cfg["env_options"].items(), key=lambda kv: kv[0])))
+            if key not in checked_envs:
+                problem = _check_env_options(cfg["env"], cfg["env_options"])
+                if problem:
+                    fail(f"{where}.env_options", problem)
+                checked_envs.add(key)
+        if cfg["algo"] == "ppo" and cfg["ppo"]["batch_size"] > Stage(i, cfg, None, None).n_steps() * cfg["n_envs"]:
+            fail(f"{where}.ppo.batch_size", "larger than one rollout (n_steps * n_envs)")
+        if _sac_backend(cfg) == "sbx" and cfg["sac"]["target_update_interval"] != 1:
+            fail(f"{where}.sac.target_update_interval", "must be 1 with backend sbx (it updates the targets every step)")
+        start_stage, start_path = None, None
+        start = cfg["start_from"]
+        if start is not None:
+            earlier = {s.name: s for s in stages}
+            if start in earlier:
+                start_stage = start
+                if earlier[start].algo != cfg["algo"]:
+                    fail(f"{where}.start_from", f"stage {start!r} trained {earlier[start].algo}, this stage uses {cfg['algo']}")
+                elif _sac_backend(earlier[start].config) != _sac_backend(cfg):
+                    fail(f"{where}.start_from", f"stage {start!r} trained sac on {_sac_backend(earlier[start].config)}, "
+                         f"this stage uses sac.backend {_sac_backend(cfg)}")
+            elif start == name or any(s.get("name") == start for s in stages_raw[i:] if isinstance(s, dict)):
+                fail(f"{where}.start_from", f"stage {start!r} does not come before this stage")
+            elif check_checkpoints:
+                start_path = Path(start)
+                problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg))
+                if problem:
+                    fail(f"{where}.start_from", problem)
+                start_path = start_path.resolve()
+                cfg["start_from"] = str(start_path)
+            else:
+                start_path = Path(start)
+        stages.append(Stage(i, cfg, start_stage, start_path))
+    return Curriculum(path=path, run=run, stages=stages)
+
+
+def _sac_backend(stage_config: Mapping[str, Any]) -> str | None:
+    """A SAC stage's ``sac.backend`` (sb3 for stage.yaml files from before the key); None for PPO."""
+    if stage_config.get("algo") != "sac":
+        return None
+    return (stage_config.get("sac") or {}).get("backend", "sb3")
+
+
+def _checkpoint_problem(path: Path, algo: str, backend: str | None = None) -> str | None:
+    """Why ``path`` is not a loadable checkpoint for ``algo`` (and SAC ``backend``; None if it is)."""
+    from rs_panda_grasp.training.checkpoints import CheckpointError, resolve_checkpoint
+
+    if not path.exists():
+        return f"{str(path)!r} is neither an earlier stage nor an existing checkpoint"
+    try:
+        ckpt = resolve_checkpoint(path)
+    except CheckpointError as exc:
+        return str(exc)
+    trained = ckpt.stage_config.get("algo")
+    if trained != algo:
+        return f"checkpoint {str(path)!r} was trained with {trained}, this stage uses {algo}"
+    if backend is not None and _sac_backend(ckpt.stage_config) != backend:
+        return f"checkpoint {str(path)!r} was trained with sac on {_sac_backend(ckpt.stage_config)}, this stage uses sac.backend {backend}"
+    return None
+
+
+#: Where the shipped configs live: configs/ beside the package.
+CONFIGS_DIR = Path(__file__).resolve().parents[2] / "configs"
+
+
+def shipped_configs() -> list[Path]:
+    """The configs that come with the repository: every configs/**/*.yaml, top folder first, then
+    each subfolder (configs/practical/, configs/table3/, ...) in name order."""
+    return sorted(CONFIGS_DIR.rglob("*.yaml"), key=lambda p: (len(p.relative_to(CONFIGS_DIR).parts), p.relative_to(CONFIGS_DIR).parts))
+
+
+def stage_yaml(stage: Stage) -> str:
+    """The resolved stage config as YAML (stage.yaml): its position in the run, then every key in schema order."""
+    return yaml.safe_dump({"index": stage.index, **stage.config}, sort_keys=False, default_flow_style=None)
+
+
+def make_stage(overrides: Mapping[str, Any], name: str = "stage") -> Stage:
+    """A stage from keyword overrides of the defaults, checked like a config file (for benchmarks, tests)."""
+
+    def fail(key: str, problem: str) -> None:
+        raise ConfigError(f"(make_stage): {key}: {problem}")
+
+    raw = {"name": name, "timesteps": 1, **overrides}
+    _check_keys("", raw, STAGE_SCHEMA, fail)
+    return Stage(0, _resolve({}, raw, "", fail), None, None)

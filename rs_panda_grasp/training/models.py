@@ -1,0 +1,93 @@
+"""SB3 models of a stage: built from scratch, warm-started from another stage, or resumed."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Any
+
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+
+from rs_panda_grasp.training.algorithms import activation_class, algorithm_class
+from rs_panda_grasp.training.checkpoints import Checkpoint
+from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.envs import configure_normalizer
+from rs_panda_grasp.training.policy import TanhGaussianActorCriticPolicy
+from rs_panda_grasp.training.sac_sbx import build_sbx_model, load_sbx, uses_sbx
+from rs_panda_grasp.training.sections import squash_mode
+
+
+def algo_kwargs(stage: Stage) -> dict[str, Any]:
+    """SB3 constructor arguments of the stage (hyperparameters, networks, seed, device)."""
+    cfg, params, pol = stage.config, stage.algo_params, stage.config["policy"]
+    activation = activation_class(pol["activation"])
+    common = {"seed": cfg["seed"], "device": cfg["device"], "verbose": 0}
+    if stage.algo == "ppo":
+        kwargs = {k: v for k, v in params.items() if k not in ("rollout_steps", "n_steps")}
+        policy_kwargs = {
+            "net_arch": {"pi": list(pol["pi"]), "vf": list(pol["vf"])},
+            "activation_fn": activation,
+            "log_std_init": pol["log_std_init"],
+            "ortho_init": pol["ortho_init"],
+        }
+        if squash_mode(pol) == "atanh":
+            policy = TanhGaussianActorCriticPolicy
+            if pol["mean_bound"] is not None:
+                policy_kwargs["mean_bound"] = pol["mean_bound"]
+        else:
+            policy = "MlpPolicy"
+        return {"policy": policy, "n_steps": stage.n_steps(), "policy_kwargs": policy_kwargs, **kwargs, **common}
+    policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
+    params = {k: v for k, v in params.items() if k != "backend"}  # sb3 here; sbx: training/sac_sbx.py
+    return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, **params, **common}
+
+
+def load_weights(model: BaseAlgorithm, model_zip: Path) -> None:
+    """Copy every network, optimizer state and learned variable (SAC's entropy coefficient) from a checkpoint.
+
+    SB3's ``set_parameters`` copies the networks and optimizers only; the loop after it copies the
+    learned tensors that ``load`` would restore (not used: it also restores the old hyperparameters).
+    """
+    _, params, variables = load_from_zip_file(model_zip, device=model.device)
+    model.set_parameters(params, exact_match=True, device=model.device)
+    for name, value in (variables or {}).items():
+        recursive_setattr(model, f"{name}.data", value.data)
+
+
+def build_model(stage: Stage, venv: VecEnv, start: Checkpoint | None = None) -> tuple[BaseAlgorithm, VecNormalize]:
+    """A new model for the stage: from scratch, or warm-started from ``start``'s weights and statistics.
+
+    Hyperparameters always come from this stage; only the learned state (policy and value or
+    Q networks, optimizer moments, entropy coefficient, VecNormalize statistics) is carried over,
+    so a fine-tuning stage can change the reward, the scene or the learning rate.
+    """
+    if start is None:
+        norm = stage.config["normalize"]
+        vecnorm = VecNormalize(venv, norm_obs=norm["obs"], norm_reward=norm["reward"], gamma=stage.algo_params["gamma"])
+    else:
+        vecnorm = VecNormalize.load(str(start.vecnormalize_path), venv)
+    configure_normalizer(vecnorm, stage)
+    if uses_sbx(stage.config):
+        return build_sbx_model(stage, vecnorm, start.model_path if start is not None else None), vecnorm
+    with warnings.catch_warnings():
+        # 1,800 steps in batches of 512 leave a truncated 4th minibatch of 264, as documented in sections.py.
+        warnings.filterwarnings("ignore", message="You have specified a mini-batch size")
+        model = algorithm_class(stage.algo)(env=vecnorm, **algo_kwargs(stage))
+    if start is not None:
+        load_weights(model, start.model_path)
+    return model, vecnorm
+
+
+def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgorithm, VecNormalize]:
+    """The stage's own latest checkpoint, as saved: weights, hyperparameters, num_timesteps, statistics."""
+    vecnorm = configure_normalizer(VecNormalize.load(str(ckpt.vecnormalize_path), venv), stage)
+    if uses_sbx(stage.config):
+        model = load_sbx(ckpt.model_path, env=vecnorm)
+    else:
+        model = algorithm_class(stage.algo).load(str(ckpt.model_path), env=vecnorm, device=stage.config["device"])
+    buffer = ckpt.directory / "replay_buffer.pkl"
+    if stage.algo == "sac" and buffer.is_file():
+        model.load_replay_buffer(str(buffer))
+    return model, vecnorm

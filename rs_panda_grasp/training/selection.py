@@ -1,0 +1,45 @@
+"""Checkpoint selection (``select: best``): score every checkpoint, hand on the best as ``final/``.
+
+Like rl-zoo3's best model of its ``EvalCallback``, but after training, over the kept checkpoints:
+an ``EvalCallback`` during learning would evaluate on the training schedule's cadence, inside the
+rollout loop, with a VecEnv of its own.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+
+from rs_panda_grasp.files import atomic_dir, atomic_write_json
+from rs_panda_grasp.training.checkpoints import load_policy, step_checkpoints
+from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.evaluation import SELECTION_SEED_OFFSET, evaluate_model
+
+
+def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = print) -> Path:
+    """Score every checkpoint and the last weights by a deterministic evaluation; copy the best to ``final/``.
+
+    PPO's deterministic policy can swing between checkpoints (measured: success from q0 at 2.0M,
+    2.25M and 2.75M steps, none at 2.5M and 3.0M), so the stage hands on its best evaluated weights
+    rather than its last. Score: success rate, then mean return; on a tie the later checkpoint.
+    Every score goes to ``selection.json``.
+    """
+    cfg = stage.config
+    candidates = [*step_checkpoints(stage_dir), stage_dir / "last"]
+    episodes = max(cfg["eval_episodes"], 1)
+    scores = []
+    for path in candidates:
+        model, vecnorm, _ = load_policy(path, device=cfg["device"])
+        result = evaluate_model(model, vecnorm, cfg, episodes, seed=cfg["seed"] + SELECTION_SEED_OFFSET)
+        scores.append(
+            {"checkpoint": str(path.relative_to(stage_dir)), "num_timesteps": int(model.num_timesteps),
+             "success_rate": result["success_rate"], "mean_return": result["mean_return"]}
+        )
+        log(f"  {scores[-1]['checkpoint']}: success {result['success_rate']:.0%}, return {result['mean_return']:.1f}")
+    best = max(range(len(scores)), key=lambda i: (scores[i]["success_rate"], scores[i]["mean_return"], i))
+    chosen = candidates[best]
+    atomic_dir(stage_dir / "final", lambda tmp: shutil.copytree(chosen, tmp, dirs_exist_ok=True))
+    atomic_write_json(stage_dir / "selection.json", {"episodes": episodes, "chosen": scores[best]["checkpoint"], "candidates": scores})
+    log(f"  selected {scores[best]['checkpoint']} ({scores[best]['num_timesteps']:,} steps) as final/")
+    return chosen
