@@ -23,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from rs_panda_grasp.rollout import reset_episode
 from rs_panda_grasp.tasks import registered_tasks
 from rs_panda_grasp.tasks.base import ACTION_DIM, STATE_DIM, PandaGraspEnv
 
@@ -124,9 +125,7 @@ class GraspGymEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if seed is not None:
-            self.env.rng = np.random.default_rng(seed)
-        self.env.reset()
+        reset_episode(self.env, seed)  # the task's own generator, reseeded as the rollout loop does
         self.scripted_start_taken = self.warm_start(self.env)
         return self.env.state_vector().copy(), {"phase": "reach", "success": False}
 

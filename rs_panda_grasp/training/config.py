@@ -111,6 +111,15 @@ class Stage:
     def algo_params(self) -> dict[str, Any]:
         return self.config[self.algo]
 
+    @property
+    def settings(self) -> StageSection:
+        """The stage's keys, typed (nested sections stay mappings: see :meth:`section`)."""
+        return StageSection(**self.config)
+
+    def section(self, key: str) -> Any:
+        """A nested section (ppo, sac, policy, normalize, pretrain) as its typed dataclass."""
+        return SECTIONS[key](**self.config[key])
+
     def n_steps(self) -> int:
         """PPO steps per env per rollout: explicit ``n_steps`` or rollout_steps / n_envs, rounded."""
         ppo = self.config["ppo"]

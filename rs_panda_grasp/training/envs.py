@@ -83,20 +83,20 @@ def make_env(task: str, options: Mapping[str, Any], tanh_actions: bool = False) 
 
 def make_vec_env(stage: Stage) -> VecEnv:
     """The stage's ``n_envs`` copies of its env, in one process (dummy) or one worker each (subproc)."""
-    cfg = stage.config
-    factories = [partial(make_env, cfg["env"], cfg["env_options"], tanh_in_env(cfg)) for _ in range(cfg["n_envs"])]
-    if cfg["vec_env"] == "subproc":
+    s = stage.settings
+    factories = [partial(make_env, s.env, s.env_options, tanh_in_env(stage.config)) for _ in range(s.n_envs)]
+    if s.vec_env == "subproc":
         return SubprocVecEnv(factories)
     return DummyVecEnv(factories)
 
 
 def configure_normalizer(vecnorm: VecNormalize, stage: Stage) -> VecNormalize:
     """Apply the stage's normalisation settings to a (new or loaded) VecNormalize."""
-    norm = stage.config["normalize"]
-    vecnorm.norm_obs = norm["obs"]
-    vecnorm.norm_reward = norm["reward"]
-    vecnorm.clip_obs = norm["clip_obs"]
-    vecnorm.clip_reward = norm["clip_reward"]
+    norm = stage.section("normalize")
+    vecnorm.norm_obs = norm.obs
+    vecnorm.norm_reward = norm.reward
+    vecnorm.clip_obs = norm.clip_obs
+    vecnorm.clip_reward = norm.clip_reward
     vecnorm.gamma = stage.algo_params["gamma"]
-    vecnorm.training = bool(norm.get("update", True))  # false: statistics frozen during training
+    vecnorm.training = bool(norm.update)  # false: statistics frozen during training
     return vecnorm

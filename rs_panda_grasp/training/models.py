@@ -21,25 +21,25 @@ from rs_panda_grasp.training.sections import squash_mode
 
 def algo_kwargs(stage: Stage) -> dict[str, Any]:
     """SB3 constructor arguments of the stage (hyperparameters, networks, seed, device)."""
-    cfg, params, pol = stage.config, stage.algo_params, stage.config["policy"]
-    activation = activation_class(pol["activation"])
-    common = {"seed": cfg["seed"], "device": cfg["device"], "verbose": 0}
+    cfg, params, pol = stage.settings, stage.algo_params, stage.section("policy")
+    activation = activation_class(pol.activation)
+    common = {"seed": cfg.seed, "device": cfg.device, "verbose": 0}
     if stage.algo == "ppo":
         kwargs = {k: v for k, v in params.items() if k not in ("rollout_steps", "n_steps")}
         policy_kwargs = {
-            "net_arch": {"pi": list(pol["pi"]), "vf": list(pol["vf"])},
+            "net_arch": {"pi": list(pol.pi), "vf": list(pol.vf)},
             "activation_fn": activation,
-            "log_std_init": pol["log_std_init"],
-            "ortho_init": pol["ortho_init"],
+            "log_std_init": pol.log_std_init,
+            "ortho_init": pol.ortho_init,
         }
-        if squash_mode(pol) == "atanh":
+        if squash_mode(cfg.policy) == "atanh":
             policy = TanhGaussianActorCriticPolicy
-            if pol["mean_bound"] is not None:
-                policy_kwargs["mean_bound"] = pol["mean_bound"]
+            if pol.mean_bound is not None:
+                policy_kwargs["mean_bound"] = pol.mean_bound
         else:
             policy = "MlpPolicy"
         return {"policy": policy, "n_steps": stage.n_steps(), "policy_kwargs": policy_kwargs, **kwargs, **common}
-    policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
+    policy_kwargs = {"net_arch": {"pi": list(pol.pi), "qf": list(pol.qf)}, "activation_fn": activation}
     params = {k: v for k, v in params.items() if k != "backend"}  # sb3 here; sbx: training/sac_sbx.py
     return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, **params, **common}
 
@@ -64,8 +64,8 @@ def build_model(stage: Stage, venv: VecEnv, start: Checkpoint | None = None) -> 
     so a fine-tuning stage can change the reward, the scene or the learning rate.
     """
     if start is None:
-        norm = stage.config["normalize"]
-        vecnorm = VecNormalize(venv, norm_obs=norm["obs"], norm_reward=norm["reward"], gamma=stage.algo_params["gamma"])
+        norm = stage.section("normalize")
+        vecnorm = VecNormalize(venv, norm_obs=norm.obs, norm_reward=norm.reward, gamma=stage.algo_params["gamma"])
     else:
         vecnorm = VecNormalize.load(str(start.vecnormalize_path), venv)
     configure_normalizer(vecnorm, stage)
@@ -86,7 +86,7 @@ def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgo
     if uses_sbx(stage.config):
         model = load_sbx(ckpt.model_path, env=vecnorm)
     else:
-        model = algorithm_class(stage.algo).load(str(ckpt.model_path), env=vecnorm, device=stage.config["device"])
+        model = algorithm_class(stage.algo).load(str(ckpt.model_path), env=vecnorm, device=stage.settings.device)
     buffer = ckpt.directory / "replay_buffer.pkl"
     if stage.algo == "sac" and buffer.is_file():
         model.load_replay_buffer(str(buffer))

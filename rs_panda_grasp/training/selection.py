@@ -25,13 +25,13 @@ def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = prin
     rather than its last. Score: success rate, then mean return; on a tie the later checkpoint.
     Every score goes to ``selection.json``.
     """
-    cfg = stage.config
+    cfg = stage.settings
     candidates = [*step_checkpoints(stage_dir), stage_dir / "last"]
-    episodes = max(cfg["eval_episodes"], 1)
+    episodes = max(cfg.eval_episodes, 1)
     scores = []
     for path in candidates:
-        model, vecnorm, _ = load_policy(path, device=cfg["device"])
-        result = evaluate_model(model, vecnorm, cfg, episodes, seed=cfg["seed"] + SELECTION_SEED_OFFSET)
+        model, vecnorm, _ = load_policy(path, device=cfg.device)
+        result = evaluate_model(model, vecnorm, stage.config, episodes, seed=cfg.seed + SELECTION_SEED_OFFSET)
         scores.append(
             {"checkpoint": str(path.relative_to(stage_dir)), "num_timesteps": int(model.num_timesteps),
              "success_rate": result["success_rate"], "mean_return": result["mean_return"]}

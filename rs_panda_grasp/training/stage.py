@@ -58,28 +58,29 @@ from rs_panda_grasp.training.selection import select_best
 
 def planned_timesteps(stage: Stage) -> int:
     """Where the stage will stop: PPO learns in whole rollouts, so it rounds up to one."""
+    s = stage.settings
     if stage.algo != "ppo":
-        return stage.config["timesteps"]
-    rollout = stage.n_steps() * stage.config["n_envs"]
-    return -(-stage.config["timesteps"] // rollout) * rollout
+        return s.timesteps
+    rollout = stage.n_steps() * s.n_envs
+    return -(-s.timesteps // rollout) * rollout
 
 
 def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool = True, log: Callable[[str], None] = print) -> dict[str, Any]:
     """Train the stage to its timesteps (resuming from its latest checkpoint if any), save, evaluate, mark DONE."""
-    cfg = stage.config
-    th.set_num_threads(cfg["torch_threads"])
+    cfg = stage.settings
+    th.set_num_threads(cfg.torch_threads)
     stage_dir.mkdir(parents=True, exist_ok=True)
     remove_leftovers(stage_dir, stage_dir / "checkpoints")
     if not (stage_dir / "stage.yaml").exists():
         atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
     final = stage_dir / "final"
     if not (final / "model.zip").is_file():
-        if not (cfg["select"] == "best" and (stage_dir / "last" / "model.zip").is_file()):
+        if not (cfg.select == "best" and (stage_dir / "last" / "model.zip").is_file()):
             train_until_final(stage, stage_dir, start, progress, log)
-        if cfg["select"] == "best":
+        if cfg.select == "best":
             select_best(stage, stage_dir, log)
-    model, vecnorm, _ = load_policy(final, device=cfg["device"])
-    result = evaluate_model(model, vecnorm, cfg, cfg["eval_episodes"], seed=cfg["seed"] + STAGE_EVAL_SEED_OFFSET)
+    model, vecnorm, _ = load_policy(final, device=cfg.device)
+    result = evaluate_model(model, vecnorm, stage.config, cfg.eval_episodes, seed=cfg.seed + STAGE_EVAL_SEED_OFFSET)
     result["num_timesteps"] = int(model.num_timesteps)
     atomic_write_json(stage_dir / "eval.json", result)
     atomic_write_text(stage_dir / "DONE", time.strftime("%Y-%m-%dT%H:%M:%S") + "\n")
@@ -88,7 +89,7 @@ def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool 
 
 def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> None:
     """The learning part of :func:`run_stage`: resume or start, learn, write ``final/``."""
-    cfg = stage.config
+    cfg = stage.settings
     venv = make_vec_env(stage)
     try:
         resume = latest_checkpoint(stage_dir)
@@ -96,36 +97,36 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             ckpt = resolve_checkpoint(resume)
             model, vecnorm = models.resume_model(stage, venv, ckpt)
             trim_csv(stage_dir / "progress.csv", model.num_timesteps)
-            log(f"  resuming from {resume.relative_to(stage_dir)} ({model.num_timesteps:,} of {cfg['timesteps']:,} steps)")
+            log(f"  resuming from {resume.relative_to(stage_dir)} ({model.num_timesteps:,} of {cfg.timesteps:,} steps)")
             wall_offset = ckpt.wall_seconds
         else:
             (stage_dir / "progress.csv").unlink(missing_ok=True)  # rows of a run killed before its first checkpoint
             ckpt = resolve_checkpoint(start) if start is not None else None
             model, vecnorm = models.build_model(stage, venv, ckpt)
             wall_offset = 0.0
-            if ckpt is None and cfg["pretrain"]["rounds"] > 0:
+            if ckpt is None and stage.section("pretrain").rounds > 0:
                 if stage.algo != "ppo":
                     raise ValueError(f"{stage_dir}: pretrain is implemented for ppo stages only")
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
 
-                result = pretrain(model, vecnorm, cfg, log)
+                result = pretrain(model, vecnorm, stage.config, log)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
                 # step_0 holds the cloned policy: resuming skips pretraining and selection can pick it
                 save_checkpoint(model, vecnorm, step_folder(stage_dir, 0), wall_offset, False)
-            log(f"  starting from {ckpt.directory if ckpt else ('the cloned script' if cfg['pretrain']['rounds'] else 'scratch')}")
+            log(f"  starting from {ckpt.directory if ckpt else ('the cloned script' if stage.section('pretrain').rounds else 'scratch')}")
         model.set_logger(configure(str(stage_dir / "tensorboard"), ["tensorboard"]))
-        curve = LearningCurve(stage_dir / "progress.csv", cfg["log_every"], wall_offset)
-        keep_buffer = stage.algo == "sac" and cfg["save_replay_buffer"]
-        checkpointer = Checkpointer(stage_dir, cfg["checkpoint_every"], vecnorm, curve, keep_buffer)
+        curve = LearningCurve(stage_dir / "progress.csv", cfg.log_every, wall_offset)
+        keep_buffer = stage.algo == "sac" and cfg.save_replay_buffer
+        checkpointer = Checkpointer(stage_dir, cfg.checkpoint_every, vecnorm, curve, keep_buffer)
         interrupt = GracefulInterrupt()
         callbacks: list[BaseCallback] = [interrupt, DivergenceGuard(stage_dir), curve, checkpointer]
-        if cfg["scripted_start_final"] is not None:
-            start_p = float(cfg["env_options"].get("scripted_start", 0.0))
-            callbacks.append(ScriptedStartSchedule(start_p, cfg["scripted_start_final"], cfg["timesteps"]))
+        if cfg.scripted_start_final is not None:
+            start_p = float(cfg.env_options.get("scripted_start", 0.0))
+            callbacks.append(ScriptedStartSchedule(start_p, cfg.scripted_start_final, cfg.timesteps))
         if progress:
             callbacks.append(ProgressBar(planned_timesteps(stage), stage.name, curve))
-        remaining = cfg["timesteps"] - model.num_timesteps
+        remaining = cfg.timesteps - model.num_timesteps
         if remaining > 0:
             try:
                 model.learn(remaining, callback=CallbackList(callbacks), reset_num_timesteps=False, log_interval=1)
@@ -142,7 +143,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                     raise
                 raise diverged(stage_dir, model) from exc  # save nothing from here
         wall = curve.wall_seconds if remaining > 0 else wall_offset
-        save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg["select"] == "best" else "final"), wall, keep_buffer)
+        save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg.select == "best" else "final"), wall, keep_buffer)
     finally:
         venv.close()
 
