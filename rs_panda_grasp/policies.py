@@ -69,7 +69,12 @@ class ZeroPolicy:
 
 
 class CheckpointPolicy:
-    """A trained SB3 policy with its observation normalisation, acting deterministically."""
+    """A trained SB3 policy with its observation normalisation, acting deterministically.
+
+    Not :class:`rs_panda_grasp.training.evaluation.ModelPolicy`: this one casts observations to
+    float32 before normalising (as the shipped evaluations were made), that one normalises in float64
+    (as in-training evaluation always has); merging them would move results by rounding.
+    """
 
     def __init__(self, path: str | pathlib.Path) -> None:
         from rs_panda_grasp.training.checkpoints import load_policy

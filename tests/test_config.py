@@ -239,3 +239,15 @@ def test_every_shipped_config_loads_and_builds_its_envs(path):
             assert env.unwrapped.env.horizon == options.get("horizon", 600)
         finally:
             env.close()
+
+
+def test_every_stage_key_has_a_doc_and_a_default_that_passes_its_check():
+    """The sections (training/sections.py) hold each key's default, check and doc together."""
+    from rs_panda_grasp.training.sections import SECTIONS, StageSection, defaults, docs, schema
+
+    for section in (StageSection, *SECTIONS.values()):
+        checks, default = schema(section), defaults(section)
+        assert all(docs(section).values()), section.__name__
+        for key, value in default.items():
+            if value is not None or key != "timesteps":  # timesteps: required, no default
+                assert checks[key](value) is None, f"{section.__name__}.{key} = {value!r}"
