@@ -62,6 +62,10 @@ class ScriptedGrasp:
     #: Where the avoidance starts, as a fraction of each joint's range from its nearer limit (beyond
     #: the evaluation's 15% band, so that joints are pushed before they enter it).
     limit_margin: float = 0.22
+    #: With the push on: joints inside the margin move at the push velocity alone and the hand's
+    #: task is solved on the others (saturation in the null space, Flacco et al. 2012), instead of
+    #: adding the push on top of the task, which the task loop then partly undoes.
+    limit_clamp: bool = False
     #: Slope of the descent cone: how far off the object's axis (m per m of height) the hand may be
     #: and still start down. Wide is fast; narrow keeps the fingertips off the object's top edge.
     descend_cone: float = 0.3
@@ -87,6 +91,14 @@ class ScriptedGrasp:
         w = self.orientation_gain * err
         twist = np.concatenate([v_lin, w])
         JJt = J @ J.T + self.damping * np.eye(6)
+        if self.limit_clamp and self.limit_push > 0.0:
+            away = self._away_from_limits()
+            clamped = away != 0.0
+            if clamped.any():
+                fixed = np.where(clamped, self.limit_push * away, 0.0)
+                free = J * ~clamped  # task columns of the joints still free
+                rest = free.T @ np.linalg.solve(free @ free.T + self.damping * np.eye(6), twist - J @ fixed)
+                return fixed + rest
         qdot = J.T @ np.linalg.solve(JJt, twist)
         if self.limit_avoidance > 0.0 or self.limit_push > 0.0:
             away = self._away_from_limits()
