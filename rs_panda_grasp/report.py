@@ -300,13 +300,36 @@ def _one_shot(c: _Context) -> None:
         r_cur = o_tuned
         if plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
             lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
-        lines += [f"One-shot final policy on the obstacle scene: {_pct(r_one)}; curriculum's final: {_pct(r_cur)}. Paper: one-shot fails to lift after 11.5M steps.", ""]
+        lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {c.seeds}; the one-shot run trains every penalty from the start "
+                  "with the curriculum's total budget.", "",
+                  "| policy | success | episodes with collision | steps with a joint in the 15% band | mean abs(qddot) | torque smoothness |",
+                  "|---|---|---|---|---|---|"]
+        for label, r in ((f"one-shot (`{one.name}`)", r_one), ("curriculum's final stage", r_cur)):
+            if r:
+                lines.append(f"| {label} | {_pct(r)} | {r['episodes_with_collision']}/{r['episodes']} | {r['joint_limit_step_percent']:.1f}% | "
+                             f"{r['mean_abs_qacc']:.3f} | {r['torque_smoothness']:.4f} |")
+        lines += ["", "Paper: one-shot fails to lift after 11.5M steps.", ""]
     else:
         missing.append(f"one-shot run (*one_shot*) under {root}")
         lines += ["missing", ""]
 
 
-_SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _one_shot)
+def _penalty_weights(c: _Context) -> None:
+    """Penalty weights: each term's learning curve per weight (configs/recommended_weights.yaml)."""
+    from rs_panda_grasp.penalty_curves import write_figure
+
+    c.lines += ["## Penalty weights", ""]
+    rows = write_figure(c.root, c.fig_dir / "penalty_weights.png")
+    if rows:
+        c.lines += ["Each penalty alone from the base at weights around the recommended one; the term per step is unweighted "
+                    "(joints in the band; tanh(mean abs(qddot)); share of steps in collision), training episodes (sampled actions).", "",
+                    "![penalty weights](report/penalty_weights.png)", "", *rows, ""]
+    else:
+        c.missing.append(f"penalty-weight runs (recommended_weights) under {c.root}")
+        c.lines += ["missing", ""]
+
+
+_SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _one_shot, _penalty_weights)
 
 
 def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None) -> pathlib.Path:

@@ -111,7 +111,7 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
     assert set(classify(run)) == {"base", "redundancy", "smoothing", "obstacles"}
     report = build_report(mini_runs / "mini", episodes=1, workers=1)
     text = report.read_text()
-    for heading in ("Table 1", "Table 2", "Table 3", "Fig. 7", "Figs. 8-9", "Learning curves", "One-shot"):
+    for heading in ("Table 1", "Table 2", "Table 3", "Fig. 7", "Figs. 8-9", "Learning curves", "One-shot", "Penalty weights"):
         assert heading in text
     row = next(line for line in text.splitlines() if line.startswith("| PandaGraspSmallCube |"))
     assert row.endswith("| 10/10 |") and row.count("(1 episode)") == 2  # nominal +-1 cm and R cells
@@ -124,6 +124,7 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
         assert image.shape[0] > 100 and image.std() > 1, name
     missing = json.loads((figures / "missing.json").read_text())
     assert any("offset20" in m for m in missing) and any("one-shot" in m for m in missing)
+    assert any("penalty-weight runs" in m for m in missing)
     assert not any("Fig. 7" in m for m in missing)
 
 
@@ -134,3 +135,18 @@ def test_video_of_a_checkpoint(offscreen_gl, mini_runs, tmp_path):
     frames = iio.imread(out)
     assert result["frames"] == frames.shape[0] == 11  # 40 steps: every 4th (0..36), then the last (39)
     assert frames.shape[1:] == (96, 128, 3) and frames.std() > 10
+
+
+def test_report_compares_a_one_shot_sibling_and_plots_penalty_weights(mini_runs, tmp_path):
+    runs = tmp_path / "runs"
+    shutil.copytree(mini_runs, runs)
+    shutil.copytree(runs / "mini" / "obstacles", runs / "mini_one_shot" / "all_penalties")
+    shutil.copytree(runs / "mini" / "redundancy", runs / "recommended_weights" / "joint_limits_4")
+    text = build_report(runs / "mini", episodes=1, workers=1).read_text()
+    one_shot = next(line for line in text.splitlines() if line.startswith("| one-shot (`mini_one_shot`) |"))
+    assert one_shot.count("|") == 7 and "/1 |" in one_shot  # success, collision episodes of 1, band, qacc, smoothness
+    assert any(line.startswith("| curriculum's final stage |") for line in text.splitlines())
+    assert "| joint_limits | weight 4 |" in text
+    assert iio.imread(runs / "mini" / "report" / "penalty_weights.png").std() > 1
+    missing = json.loads((runs / "mini" / "report" / "missing.json").read_text())
+    assert not any("one-shot" in m or "penalty-weight" in m for m in missing)
