@@ -39,5 +39,12 @@ policy:
   log_std_init: -1.5
   ortho_init: true
 normalize: {obs: true, reward: false, clip_obs: 10.0, clip_reward: 10.0, update: false}
-pretrain: {rounds: 0, episodes_per_round: 100, epochs: 15, batch_size: 2048, learning_rate: 0.001,
-  log_std: -1.5, value_epochs: 20}
+pretrain:
+  rounds: 0
+  episodes_per_round: 100
+  epochs: 15
+  batch_size: 2048
+  learning_rate: 0.001
+  log_std: -1.5
+  value_epochs: 20
+  teacher: {}
