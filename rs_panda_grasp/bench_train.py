@@ -86,7 +86,7 @@ def training_rate(overrides: dict[str, Any], warmup: int, measured: int, prepare
     ``prepare(model)`` changes the built model before the warm-up (the SB3 SAC variants).
     """
     stage = make_stage(overrides)
-    th.set_num_threads(stage.config["torch_threads"])
+    th.set_num_threads(stage.settings.torch_threads)
     venv = make_vec_env(stage)
     model, _ = build_model(stage, venv)
     if prepare is not None:

@@ -72,8 +72,8 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
     results: dict[str, dict] = {}
     for stage in cur.stages:
         stage_dir = run_dir / stage.name
-        cfg = stage.config
-        head = f"[{stage.index + 1}/{len(cur.stages)}] {stage.name}: {cfg['algo'].upper()} on {cfg['env']}, {cfg['timesteps']:,} steps"
+        s = stage.settings
+        head = f"[{stage.index + 1}/{len(cur.stages)}] {stage.name}: {s.algo.upper()} on {s.env}, {s.timesteps:,} steps"
         if (stage_dir / "DONE").is_file():
             print(f"{head}: done, skipping", flush=True)
             continue
@@ -87,7 +87,7 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
             f"over {result['episodes']} episodes, mean return {result['mean_return']:.1f}",
             flush=True,
         )
-        if cfg.get("showcase"):
+        if s.showcase:
             for line in write_showcase(stage_dir, result):
                 print(f"  {line}", flush=True)
     return results

@@ -78,7 +78,7 @@ def test_pretrain_clones_the_teacher_sets_statistics_and_fits_the_critic():
     venv = make_vec_env(stage)
     model, vecnorm = build_model(stage, venv)
     before = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]
-    result = pretrain(model, vecnorm, stage.config, log=lambda _: None)
+    result = pretrain(model, vecnorm, stage, log=lambda _: None)
     venv.close()
     assert result.env_steps == 3 * 120 + 2 * 3 * 120 and result.episodes == 6  # 3 untrained episodes, then 2 rounds
     assert result.rounds[0]["round"] == "before" and result.rounds[0]["success_rate"] == 0.0

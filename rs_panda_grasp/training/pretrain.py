@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,7 +38,8 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv, split_options
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
-from rs_panda_grasp.training.sections import squash_mode
+from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.sections import PretrainSection, squash_mode
 
 #: Labels are clipped to this magnitude: atanh(0.97) = 2.1 keeps the squashed mean finite.
 LABEL_CLIP = 0.97
@@ -71,13 +72,13 @@ def _regress(
     inputs: np.ndarray,
     targets: np.ndarray,
     epochs: int,
-    cfg: Mapping[str, Any],
+    cfg: PretrainSection,
     rng: np.random.Generator,
 ) -> float:
     """Minibatch Adam on the squared error of ``predict(inputs)``; returns the last epoch's mean loss."""
-    opt = th.optim.Adam(params, lr=cfg["learning_rate"])
+    opt = th.optim.Adam(params, lr=cfg.learning_rate)
     x, y = th.as_tensor(inputs, dtype=th.float32), th.as_tensor(targets, dtype=th.float32)
-    n, batch = len(x), cfg["batch_size"]
+    n, batch = len(x), cfg.batch_size
     loss_value = float("nan")
     for _ in range(epochs):
         order = th.as_tensor(rng.permutation(n))
@@ -93,7 +94,7 @@ def _regress(
     return loss_value
 
 
-def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[str, Any], squash: bool, rng: np.random.Generator) -> float:
+def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: PretrainSection, squash: bool, rng: np.random.Generator) -> float:
     """Fit the Gaussian mean to the labels in the mean's own space: atanh(label) for the squashed policy.
 
     Why not the squared error of tanh(mean): its gradient vanishes once tanh saturates, so an
@@ -103,13 +104,13 @@ def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: Mapping[st
     """
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
     targets = np.arctanh(labels) if squash else labels
-    return _regress(params, lambda x: policy.get_distribution(x).distribution.mean, obs, targets, cfg["epochs"], cfg, rng)
+    return _regress(params, lambda x: policy.get_distribution(x).distribution.mean, obs, targets, cfg.epochs, cfg, rng)
 
 
-def _fit_critic(policy: Any, obs: np.ndarray, returns: np.ndarray, cfg: Mapping[str, Any], rng: np.random.Generator) -> float:
+def _fit_critic(policy: Any, obs: np.ndarray, returns: np.ndarray, cfg: PretrainSection, rng: np.random.Generator) -> float:
     """Fit the value function to discounted returns (PPO's first advantages then mean something)."""
     params = list(policy.mlp_extractor.value_net.parameters()) + list(policy.value_net.parameters())
-    return _regress(params, lambda x: policy.predict_values(x).squeeze(-1), obs, returns, cfg["value_epochs"], cfg, rng)
+    return _regress(params, lambda x: policy.predict_values(x).squeeze(-1), obs, returns, cfg.value_epochs, cfg, rng)
 
 
 def _set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
@@ -154,19 +155,21 @@ def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mod
 def pretrain(
     model: BaseAlgorithm,
     vecnorm: VecNormalize,
-    stage_config: Mapping[str, Any],
+    stage: Stage,
     log: Callable[[str], None] = print,
 ) -> PretrainResult:
     """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic."""
-    cfg = stage_config["pretrain"]
-    mode = squash_mode(stage_config["policy"])
+    cfg: PretrainSection = stage.section("pretrain")
+    settings = stage.settings
+    mode = squash_mode(stage.config["policy"])
     squash = mode != "none"
-    gamma = float(stage_config["ppo"]["gamma"])
+    gamma = float(stage.section("ppo").gamma)
     policy = model.policy
-    rng = np.random.default_rng(stage_config["seed"])
-    th.manual_seed(stage_config["seed"])
-    options, _ = split_options(stage_config["env_options"])  # the task's own starts: no warm start
-    env = GraspGymEnv(task=stage_config["env"], **options)
+    seed = settings.seed
+    rng = np.random.default_rng(seed)
+    th.manual_seed(seed)
+    options, _ = split_options(settings.env_options)  # the task's own starts: no warm start
+    env = GraspGymEnv(task=settings.env, **options)
     t0 = time.perf_counter()
     observations: list[np.ndarray] = []
     labels: list[np.ndarray] = []
@@ -175,21 +178,21 @@ def pretrain(
     last_round_returns: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
     try:
         with th.no_grad():
-            policy.log_std.fill_(cfg["log_std"])
-        before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg["episodes_per_round"]), stage_config["seed"])
+            policy.log_std.fill_(cfg.log_std)
+        before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
         env_steps += before["env_steps"]
         rounds.append({"round": "before", "actor": "untrained policy (deterministic)", "episodes": before["episodes"],
                        "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
         log(f"  pretrain: the untrained policy lifts {before['successes']}/{before['episodes']}")
         nominal = None
-        for r in range(cfg["rounds"]):
+        for r in range(cfg.rounds):
             successes = 0
             round_obs, round_returns = [], []
-            for _ in range(cfg["episodes_per_round"]):
-                obs, _ = env.reset(seed=SEED_BASE + 100_000 * stage_config["seed"] + episodes)
+            for _ in range(cfg.episodes_per_round):
+                obs, _ = env.reset(seed=SEED_BASE + 100_000 * seed + episodes)
                 if nominal is None:
                     nominal = nominal_hand_rotation(env.env)
-                script = ScriptedGrasp(hold_rotation=nominal, stateless=True, **cfg["teacher"])
+                script = ScriptedGrasp(hold_rotation=nominal, stateless=True, **cfg.teacher)
                 script.reset(env.env)
                 ep_obs, ep_labels, ep_rewards, success = [], [], [], False
                 for _ in range(env.env.horizon):
@@ -221,9 +224,9 @@ def pretrain(
             normed = vecnorm.normalize_obs(data_obs)
             loss = _fit_actor(policy, normed, np.stack(labels), cfg, squash, rng)
             who = "script" if r == 0 else "policy (sampled)"
-            rounds.append({"round": r, "actor": who, "episodes": cfg["episodes_per_round"], "success_rate": successes / cfg["episodes_per_round"],
+            rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
                            "dataset": len(data_obs), "actor_loss": loss})
-            log(f"  pretrain round {r}: {who} lifted {successes}/{cfg['episodes_per_round']}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
+            log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
             last_round_returns = (round_obs, round_returns)
         value_obs = vecnorm.normalize_obs(np.concatenate(last_round_returns[0]))
         value_loss = _fit_critic(policy, value_obs, np.concatenate(last_round_returns[1]).astype(np.float32), cfg, rng)

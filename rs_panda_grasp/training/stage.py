@@ -109,7 +109,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                     raise ValueError(f"{stage_dir}: pretrain is implemented for ppo stages only")
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
 
-                result = pretrain(model, vecnorm, stage.config, log)
+                result = pretrain(model, vecnorm, stage, log)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
                 # step_0 holds the cloned policy: resuming skips pretraining and selection can pick it
