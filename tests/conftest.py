@@ -47,3 +47,23 @@ def cube_env(make_env):
 
 def zero_action() -> np.ndarray:
     return np.zeros(8)
+
+
+@pytest.fixture(scope="session")
+def recorded_states() -> np.ndarray:
+    """1,000 states from real episodes of the cube task under random actions (randomised starts):
+    the inputs on which an exported policy must act as its checkpoint."""
+    from rs_panda_grasp.gym_env import GraspGymEnv
+
+    env = GraspGymEnv(object_xy_range=[0.05, 0.05], joint_noise=0.02, horizon=200)
+    rng = np.random.default_rng(3)
+    states, seed = [], 0
+    obs, _ = env.reset(seed=seed)
+    while len(states) < 1000:
+        states.append(obs)
+        obs, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 8))
+        if terminated or truncated:
+            seed += 1
+            obs, _ = env.reset(seed=seed)
+    env.close()
+    return np.array(states)

@@ -36,33 +36,15 @@ def stage_dir(tmp_path_factory):
     return root / "runs" / "tiny" / "base"
 
 
-def recorded_states(n: int = 1000) -> np.ndarray:
-    """States from real episodes of the task under random actions (randomised starts)."""
-    from rs_panda_grasp.gym_env import GraspGymEnv
-
-    env = GraspGymEnv(object_xy_range=[0.05, 0.05], joint_noise=0.02, horizon=200)
-    rng = np.random.default_rng(3)
-    states, seed = [], 0
-    obs, _ = env.reset(seed=seed)
-    while len(states) < n:
-        states.append(obs)
-        obs, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 8))
-        if terminated or truncated:
-            seed += 1
-            obs, _ = env.reset(seed=seed)
-    env.close()
-    return np.array(states)
-
-
 @pytest.mark.parametrize("suffix", [".onnx", ".pt"])
-def test_exported_actions_equal_checkpoint(stage_dir, tmp_path, suffix):
+def test_exported_actions_equal_checkpoint(stage_dir, tmp_path, suffix, recorded_states):
     out = tmp_path / f"policy{suffix}"
     assert export_main([str(stage_dir), "-o", str(out)]) == 0
     meta = json.loads((tmp_path / f"policy{suffix}.json").read_text())
     assert meta["input"]["shape"] == ["batch", 46] and meta["output"]["shape"] == ["batch", 8]
     assert meta["control"]["policy_rate_hz"] == 250 and meta["control"]["kv"] == [8.0, 7.0, 6.0, 4.0, 2.0, 0.5, 0.1]
     assert meta["env"] == "PandaGraspCube" and meta["env_options"]["joint_noise"] == 0.02
-    states = recorded_states()
+    states = recorded_states
     reference = CheckpointPolicy(stage_dir)
     expected = np.array([reference(s) for s in states])
     exported = ExportedPolicy(out)

@@ -133,26 +133,8 @@ def test_sbx_warm_start_carries_learned_state_not_hyperparameters(run):
     assert json.loads((runs / "tuned" / "eval.json").read_text())["episodes"] == 1
 
 
-def recorded_states(n: int = 1000) -> np.ndarray:
-    """States from real episodes of the task under random actions (randomised starts)."""
-    from rs_panda_grasp.gym_env import GraspGymEnv
-
-    env = GraspGymEnv(object_xy_range=[0.05, 0.05], joint_noise=0.02, horizon=200)
-    rng = np.random.default_rng(3)
-    states, seed = [], 0
-    obs, _ = env.reset(seed=seed)
-    while len(states) < n:
-        states.append(obs)
-        obs, _, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 8))
-        if terminated or truncated:
-            seed += 1
-            obs, _ = env.reset(seed=seed)
-    env.close()
-    return np.array(states)
-
-
 @pytest.mark.parametrize("suffix", [".onnx", ".pt"])
-def test_sbx_export_acts_as_the_checkpoint(run, tmp_path, suffix):
+def test_sbx_export_acts_as_the_checkpoint(run, tmp_path, suffix, recorded_states):
     from rs_panda_grasp.export import ExportedPolicy
     from rs_panda_grasp.export import main as export_main
     from rs_panda_grasp.policies import CheckpointPolicy
@@ -162,7 +144,7 @@ def test_sbx_export_acts_as_the_checkpoint(run, tmp_path, suffix):
     out = tmp_path / f"policy{suffix}"
     assert export_main([str(stage), "-o", str(out)]) == 0
     assert json.loads((tmp_path / f"policy{suffix}.json").read_text())["algo"] == "sac"
-    states = recorded_states()
+    states = recorded_states
     reference = CheckpointPolicy(stage)
     expected = np.array([reference(s) for s in states])
     batched = ExportedPolicy(out).act_batch(states)
