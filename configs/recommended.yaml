@@ -53,7 +53,10 @@ stages:
     timesteps: 300000
     # teacher limit_push 2.0: the script pushes joints out of the limit band (scripted.py); measured on
     # the cube on R, 40 episodes (seeds 424242+): band 17.4% -> 4.1% of steps, lifts 36/40 -> 39/40
-    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
+    # epochs 40 (default 15): the clone was underfit, its loss still falling round after round
+    # (0.0255 -> 0.0138 over 8 rounds); measured on the cube on R, 200 episodes, seeds 424242+:
+    # 15 epochs 90%, 30 epochs 94%, 14 rounds at 15 epochs (843k env steps) 90%: fitting, not data
+    pretrain: {rounds: 8, episodes_per_round: 100, epochs: 40, teacher: {limit_push: 2.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
   - name: redundancy
