@@ -1,6 +1,6 @@
 """A demonstration rollout: the scripted grasp on a task, its reward terms printed, an MP4 written.
 
-    python -m rs_panda_grasp.demo [--env PandaGraspCube] [--policy scripted|random|zero|CHECKPOINT]
+    python -m rs_panda_grasp.demo [--env PandaGraspCube] [--policy scripted|random|zero|limit_exit|CHECKPOINT]
                                   [--every 50] [-o runs/demo/PandaGraspCube.mp4] [--no-video]
 
 Shows, step by step, what the reward pays for (every term of Eq. 1-7, unweighted, and the
@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--env", default="PandaGraspCube")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE")
-    parser.add_argument("--policy", default="scripted", help="scripted, random, zero or a checkpoint path")
+    parser.add_argument("--policy", default="scripted", help="scripted, random, zero, limit_exit or a checkpoint path")
     parser.add_argument("--every", type=int, default=50, help="print the terms every N steps")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("-o", "--output", help="video path (default runs/demo/<env>.mp4)")

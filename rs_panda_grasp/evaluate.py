@@ -4,7 +4,7 @@
         [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz]
 
 CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
-of ``scripted``, ``random``, ``zero``. The deterministic policy runs with its saved
+of ``scripted``, ``random``, ``zero``, ``limit_exit`` (the joint-limit floor the starts set). The deterministic policy runs with its saved
 normalisation. Reported (and written as JSON):
 
 * success rate (an episode succeeds if any step is grasped and lifted) with a 95% Wilson interval;
@@ -266,7 +266,7 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
-    parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / random / zero")
+    parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / random / zero / limit_exit")
     add_rollout_arguments(parser, episodes=100, seed=0)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")

@@ -17,8 +17,8 @@ from rs_panda_grasp.scripted import ScriptedGrasp
 from rs_panda_grasp.tasks.base import PandaGraspEnv
 from rs_panda_grasp.tasks.state import ACTION_DIM, ARM_DOF, STATE_DIM
 
-BUILTIN = ("scripted", "random", "zero")
-__all__ = ["BUILTIN", "CheckpointPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "ZeroPolicy", "load"]
+BUILTIN = ("scripted", "random", "zero", "limit_exit")
+__all__ = ["BUILTIN", "CheckpointPolicy", "LimitExitPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "ZeroPolicy", "load"]
 
 
 class ScriptedPolicy:
@@ -68,6 +68,29 @@ class ZeroPolicy:
         return np.array([0.0] * ARM_DOF + [-1.0])
 
 
+class LimitExitPolicy:
+    """Drives every joint inside the limit band straight out of it at full speed; the rest hold still.
+
+    A floor for the joint-limit metric (% of steps with any joint in the band) that the *starts*
+    alone set: with 2% joint noise around q0, whose elbow sits 0.0002 rad outside its band, about
+    half the starts begin inside it, and under the paper's velocity gains the elbow needs ~15
+    steps at a saturated command to leave (``evaluate limit_exit``). No policy that must also move
+    the hand can leave faster.
+    """
+
+    name = "limit_exit"
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        self.env = env
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        env = self.env
+        q = env._mj_data.qpos[env._arm_qpos]
+        band = env.joint_limit_tolerance * (env._joint_high - env._joint_low)
+        arm = np.where(q - env._joint_low < band, 1.0, 0.0) - np.where(env._joint_high - q < band, 1.0, 0.0)
+        return np.concatenate([arm, [-1.0]])
+
+
 class CheckpointPolicy:
     """A trained SB3 policy with its observation normalisation, acting deterministically.
 
@@ -112,7 +135,7 @@ class CheckpointPolicy:
 
 
 def load(spec: str) -> Policy:
-    """``scripted``, ``random``, ``zero``, a checkpoint path (stage dir, final/, step_N/ or model.zip)
+    """``scripted``, ``random``, ``zero``, ``limit_exit``, a checkpoint path (stage dir, final/, step_N/ or model.zip)
     or an exported policy (``.onnx`` or ``.pt`` from :mod:`rs_panda_grasp.export`)."""
     if spec == "scripted":
         return ScriptedPolicy()
@@ -120,6 +143,8 @@ def load(spec: str) -> Policy:
         return RandomPolicy()
     if spec == "zero":
         return ZeroPolicy()
+    if spec == "limit_exit":
+        return LimitExitPolicy()
     path = pathlib.Path(spec)
     if not path.exists():
         raise FileNotFoundError(f"checkpoint {spec!r} does not exist (or use one of: {', '.join(BUILTIN)})")

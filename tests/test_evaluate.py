@@ -88,3 +88,28 @@ def test_random_policy_is_seeded_per_episode():
     for episode in (again, fresh):
         np.testing.assert_array_equal(episode["trace"]["torque"], first["trace"]["torque"])
     assert not np.array_equal(other["trace"]["torque"], first["trace"]["torque"])
+
+
+def test_limit_exit_leaves_the_band_the_noise_put_the_elbow_in(make_env):
+    """The floor policy: a start inside the band (2% noise, elbow on its edge at q0) is left within
+    a few dozen steps, while holding still stays in it; from q0 itself nothing is ever in the band."""
+    from rs_panda_grasp.evaluate import run_episode
+    from rs_panda_grasp.policies import LimitExitPolicy, ZeroPolicy
+    from rs_panda_grasp.rewards import joint_limit_proximity
+
+    env = make_env("PandaGraspCube", joint_noise=0.02, horizon=80)
+    in_band = []
+    for seed in range(424242, 424262):
+        env.rng = np.random.default_rng(seed)
+        env.reset()
+        q = env._mj_data.qpos[env._arm_qpos]
+        if joint_limit_proximity(q, env._joint_low, env._joint_high, env.joint_limit_tolerance).any():
+            in_band.append(seed)
+    assert in_band, "2% joint noise should put some starts inside the elbow's band"
+    seed = in_band[0]
+    still = run_episode(env, ZeroPolicy(), seed)
+    leave = run_episode(env, LimitExitPolicy(), seed)
+    assert still["near_limit_fraction"] == 1.0
+    assert 0.0 < leave["near_limit_fraction"] < 0.75
+    nominal = make_env("PandaGraspCube", joint_noise=0.0, horizon=40)
+    assert run_episode(nominal, LimitExitPolicy(), 0)["near_limit_fraction"] == 0.0
