@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import pickle
 from collections import Counter
 
 import numpy as np
@@ -88,6 +90,36 @@ def test_pretrain_clones_the_teacher_sets_statistics_and_fits_the_critic():
     assert float(model.policy.log_std.detach().mean()) == pytest.approx(-2.0)
     after = evaluate(model, vecnorm, stage.config, 2, seed=99)["mean_return"]
     assert after > before  # the cloned policy approaches the cube; the random one does not
+
+
+def test_dagger_from_a_warm_start_lets_the_policy_act_and_keeps_its_statistics(tmp_path):
+    """start_from + pretrain: every round is the policy's, labelled by the teacher; the
+    observation statistics the policy was trained with stay; the curriculum runs it end to end."""
+    cfg = {
+        "run": "warm",
+        "defaults": {"env_options": {"horizon": 60}, "n_envs": 2, "ppo": {"rollout_steps": 120, "batch_size": 60, "n_epochs": 1},
+                     "policy": {"pi": [32, 32], "vf": [32, 32], "squash": "env"}, "checkpoint_every": 120, "log_every": 120,
+                     "eval_episodes": 1, "normalize": {"update": False}},
+        "stages": [
+            {"name": "base", "timesteps": 120, "pretrain": {"rounds": 1, "episodes_per_round": 2, "epochs": 2}},
+            {"name": "moved", "start_from": "base", "env": "PandaGraspMovingCube", "timesteps": 120,
+             "pretrain": {"rounds": 2, "episodes_per_round": 2, "epochs": 2}},
+        ],
+    }
+    path = tmp_path / "warm.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    runs = tmp_path / "runs"
+    assert curriculum([str(path), "--runs-dir", str(runs), "--no-progress"]) == 0
+    rounds = json.loads((runs / "warm" / "moved" / "pretrain.json").read_text())["rounds"]
+    assert rounds[0]["actor"].startswith("warm-started policy")
+    assert [r["actor"] for r in rounds[1:]] == ["policy (sampled)", "policy (sampled)"]
+    assert [r["dataset"] for r in rounds[1:]] == [120, 240]  # this stage's labels only
+
+    def stats(stage: str) -> np.ndarray:
+        with open(runs / "warm" / stage / "checkpoints" / "step_0" / "vecnormalize.pkl", "rb") as fh:
+            return pickle.load(fh).obs_rms.mean
+
+    assert np.array_equal(stats("moved"), stats("base"))  # the warm policy's inputs are unchanged
 
 
 def test_seed_and_stages_flags_run_one_stage_under_seed_folder(tmp_path, capsys):

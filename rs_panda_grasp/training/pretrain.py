@@ -10,7 +10,12 @@ How (Ross et al. 2011, DAgger, with DART-style noise injection):
   rounds 1..   the current policy acts, *sampling* with the stage's exploration noise (the noise
                PPO will use), while a shadow script labels the states it visits with what it would
                do; the dataset grows and the actor is refit on all of it.
-The teacher is the script in its stateless mode (its stage chosen from the current state, not from
+From a warm start (``start_from`` with ``pretrain.rounds`` > 0: DAgger fine-tuning) every round
+is the policy's: it already grasps, so its own states are the ones to label; the observation
+statistics stay those it was trained with, and the dataset holds this stage's labels only. Why:
+from the base policy, PPO alone with the collision penalty left 5/100 obstacle-scene episodes
+with a collision, and on the conveyor lifted 62%, where the teacher lifts 40/40 on each with no
+collision (README). The teacher is the script in its stateless mode (its stage chosen from the current state, not from
 the episode's history) holding the hand orientation of q0 (not the noisy start's), so labels are
 one function of the state: measured, the history-driven teacher let the cloned policy fall from
 84/100 lifts after round 1 to 17/100 after round 2, as its closing counter labelled "lift" in
@@ -157,8 +162,13 @@ def pretrain(
     vecnorm: VecNormalize,
     stage: Stage,
     log: Callable[[str], None] = print,
+    warm: bool = False,
 ) -> PretrainResult:
-    """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic."""
+    """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic.
+
+    ``warm``: the model was warm-started (DAgger fine-tuning): the policy acts from round 0 and the
+    observation statistics are kept.
+    """
     cfg: PretrainSection = stage.section("pretrain")
     settings = stage.settings
     mode = squash_mode(stage.config["policy"])
@@ -181,9 +191,10 @@ def pretrain(
             policy.log_std.fill_(cfg.log_std)
         before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
         env_steps += before["env_steps"]
-        rounds.append({"round": "before", "actor": "untrained policy (deterministic)", "episodes": before["episodes"],
+        who_before = "warm-started policy" if warm else "untrained policy"
+        rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
                        "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
-        log(f"  pretrain: the untrained policy lifts {before['successes']}/{before['episodes']}")
+        log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
         nominal = None
         for r in range(cfg.rounds):
             successes = 0
@@ -197,7 +208,7 @@ def pretrain(
                 ep_obs, ep_labels, ep_rewards, success = [], [], [], False
                 for _ in range(env.env.horizon):
                     expert = script()
-                    if r == 0:
+                    if r == 0 and not warm:
                         action = expert
                     else:
                         normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
@@ -220,10 +231,11 @@ def pretrain(
                 round_obs.append(np.stack(ep_obs))
                 round_returns.append(_discounted(ep_rewards, gamma))
             data_obs = np.stack(observations)
-            _set_obs_statistics(vecnorm, data_obs)
+            if not warm:
+                _set_obs_statistics(vecnorm, data_obs)
             normed = vecnorm.normalize_obs(data_obs)
             loss = _fit_actor(policy, normed, np.stack(labels), cfg, squash, rng)
-            who = "script" if r == 0 else "policy (sampled)"
+            who = "script" if r == 0 and not warm else "policy (sampled)"
             rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
                            "dataset": len(data_obs), "actor_loss": loss})
             log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}, dataset {len(data_obs):,}, actor mse {loss:.4f}")

@@ -136,7 +136,9 @@ class PretrainSection:
     """Demonstration initialisation (training/pretrain.py): rounds 0 = off (the paper's random start).
     With rounds > 0 a PPO stage that starts from scratch first clones the scripted grasp by DAgger
     (round 0 the script acts, later rounds the policy, sampling with exp(log_std)), then fits the
-    critic to returns; log_std also becomes PPO's initial exploration noise."""
+    critic to returns; log_std also becomes PPO's initial exploration noise. A stage with start_from
+    and rounds > 0 fine-tunes by DAgger: the warm-started policy acts from round 0, labelled by the
+    teacher on the stage's own task, its observation statistics kept; then PPO."""
 
     rounds: int = option(0, C.integer(0), "DAgger rounds (0: no pretraining)")
     episodes_per_round: int = option(100, C.integer(1), "episodes collected per round")

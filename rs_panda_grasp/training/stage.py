@@ -104,17 +104,19 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             ckpt = resolve_checkpoint(start) if start is not None else None
             model, vecnorm = models.build_model(stage, venv, ckpt)
             wall_offset = 0.0
-            if ckpt is None and stage.section("pretrain").rounds > 0:
+            if stage.section("pretrain").rounds > 0:  # from a warm start: DAgger fine-tuning
                 if stage.algo != "ppo":
                     raise ValueError(f"{stage_dir}: pretrain is implemented for ppo stages only")
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
 
-                result = pretrain(model, vecnorm, stage, log)
+                result = pretrain(model, vecnorm, stage, log, warm=ckpt is not None)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
                 # step_0 holds the cloned policy: resuming skips pretraining and selection can pick it
                 save_checkpoint(model, vecnorm, step_folder(stage_dir, 0), wall_offset, False)
-            log(f"  starting from {ckpt.directory if ckpt else ('the cloned script' if stage.section('pretrain').rounds else 'scratch')}")
+            cloned = stage.section("pretrain").rounds > 0
+            origin = f"{ckpt.directory}{' after DAgger on it' if cloned else ''}" if ckpt else ("the cloned script" if cloned else "scratch")
+            log(f"  starting from {origin}")
         model.set_logger(configure(str(stage_dir / "tensorboard"), ["tensorboard"]))
         curve = LearningCurve(stage_dir / "progress.csv", cfg.log_every, wall_offset)
         keep_buffer = stage.algo == "sac" and cfg.save_replay_buffer
