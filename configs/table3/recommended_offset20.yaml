@@ -1,5 +1,6 @@
-# Table 3 from the recommended base policy: cube 20 cm further left (+y), fine-tuned for 250k steps (the paper: 30-60 min of
-# retraining), evaluated with +-2 cm jitter around the displaced spot and 2% joint noise.
+# Table 3 from the recommended base policy: cube 20 cm further left (+y), fine-tuned for <= 250k env steps
+# (the paper: 30-60 min of retraining: here 3 DAgger rounds of 60 episodes from the base, 111k env steps, then 134k
+# PPO steps), evaluated with +-2 cm jitter around the displaced spot and 2% joint noise.
 #   python -m rs_panda_grasp.curriculum configs/table3/recommended_offset20.yaml   (needs runs/recommended/base)
 run: recommended_offset20
 defaults:
@@ -19,5 +20,9 @@ stages:
   - name: offset20
     env: PandaGraspCube
     start_from: runs/recommended/base
-    timesteps: 240000
+    # DAgger from the base first (training/pretrain.py, warm start): the PPO-only fine-tune of the previous
+    # base (240k steps) took the moving cube from 68% to 62% and +20 cm from 51% to 97%; the teacher lifts
+    # the moving cube 40/40 (seeds 424242+). Budget: 5 + 180 episodes of 600 steps + 134,400 PPO steps.
+    pretrain: {rounds: 3, episodes_per_round: 60, epochs: 40, teacher: {limit_push: 2.0}}
+    timesteps: 120000
     env_options: {object_offset: [0.0, 0.20]}
