@@ -216,6 +216,14 @@ def _fig7(c: _Context) -> None:
     for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth)):
         if result:
             lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
+    if r_base:
+        from rs_panda_grasp.evaluate import evaluate
+
+        floor = evaluate("limit_exit", tune_env, tune_opts, episodes=episodes, seed=REPORT_SEED, workers=workers)
+        lines += ["", f"Floor of the band metric on these starts: `limit_exit` (every joint in the band driven out at full "
+                      f"speed from step 0, nothing else) spends {floor['joint_limit_step_percent']:.1f}% of steps in it: 2% "
+                      "joint noise puts the elbow inside its band in about half the starts, and under the paper's velocity "
+                      "gains it takes ~15 steps at a saturated command to leave."]
     lines.append("")
     if r_base and r_red:
         plot_bars(

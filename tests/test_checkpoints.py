@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 
 import gymnasium as gym
@@ -118,6 +119,7 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
     assert "| R: +-8 cm x +-8 cm and 2% joint noise |" in text and "seeds 424242-424242" in text
     assert "| cube +10 cm | " in text and "| cube +10 cm | missing" not in text  # the sibling adapt run is used
     assert "| cube +20 cm | missing | missing" in text  # never filled in
+    assert re.search(r"`limit_exit` .* spends \d+\.\d% of steps in it", text)  # Fig. 7's floor, measured
     figures = mini_runs / "mini" / "report"
     for name in ("fig7_joint_limits.png", "fig8_torques.png", "fig9_joint_velocities.png", "curves_steps.png", "curves_wall.png"):
         image = iio.imread(figures / name)
