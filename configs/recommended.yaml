@@ -53,10 +53,10 @@ stages:
     timesteps: 300000
     # teacher limit_push 2.0: the script pushes joints out of the limit band (scripted.py); measured on
     # the cube on R, 40 episodes (seeds 424242+): band 17.4% -> 4.1% of steps, lifts 36/40 -> 39/40
-    # epochs 40 (default 15): the clone was underfit, its loss still falling round after round
-    # (0.0255 -> 0.0138 over 8 rounds); measured on the cube on R, 200 episodes, seeds 424242+:
-    # 15 epochs 90%, 30 epochs 94%, 14 rounds at 15 epochs (843k env steps) 90%: fitting, not data
-    pretrain: {rounds: 8, episodes_per_round: 100, epochs: 40, teacher: {limit_push: 2.0}}
+    # 15 fitting epochs a round (the default): 40 did not help. Cube on R / nominal cube with 2% noise,
+    # 200 episodes (seeds 424242+), training seeds 0 and 1: 15 epochs 90% 92% / 95% 94%; 40 epochs
+    # 88% 90% / 90% 94% (and 10 min more per seed); one probe at 30 epochs 94% / 96% (seed 0)
+    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
   - name: redundancy
@@ -78,7 +78,7 @@ stages:
     # labels): PPO alone from the previous base left 5/100 episodes with a collision (target 0 in 200);
     # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+).
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
-    pretrain: {rounds: 4, episodes_per_round: 100, epochs: 40, teacher: {limit_push: 2.0}}
+    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0}}
     timesteps: 240000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
     ppo: {gae_lambda: 0.99}
