@@ -10,9 +10,9 @@ env_options:
     lift_height: 2.0}
   object_offset: [0.0, 0.1]
 algo: ppo
-timesteps: 240000
+timesteps: 120000
 seed: 0
-start_from: /work/train_tree/runs/recommended/base
+start_from: /work/main/runs/recommended/base
 vec_env: dummy
 n_envs: 16
 device: cpu
@@ -29,7 +29,7 @@ ppo: {learning_rate: 0.0001, rollout_steps: 19200, n_steps: null, batch_size: 24
   normalize_advantage: true, ent_coef: 0.0, vf_coef: 0.5, max_grad_norm: 0.5, target_kl: 0.02}
 sac: {learning_rate: 0.0003, buffer_size: 100000, learning_starts: 10000, batch_size: 512,
   tau: 0.005, gamma: 0.99, train_freq: 1, gradient_steps: -1, ent_coef: auto, target_entropy: -8.0,
-  target_update_interval: 1}
+  target_update_interval: 1, backend: sb3}
 policy:
   pi: [256, 256]
   vf: [256, 256]
@@ -41,11 +41,11 @@ policy:
   ortho_init: true
 normalize: {obs: true, reward: false, clip_obs: 10.0, clip_reward: 10.0, update: false}
 pretrain:
-  rounds: 0
-  episodes_per_round: 100
+  rounds: 3
+  episodes_per_round: 60
   epochs: 15
   batch_size: 2048
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {}
+  teacher: {limit_push: 2.0}
