@@ -457,7 +457,7 @@ def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
     selection = json.loads((stage / "selection.json").read_text())
     names = [c["checkpoint"] for c in selection["candidates"]]
     assert names[-1] == "last" and len(names) >= 3 and all(n.startswith("checkpoints/step_") for n in names[:-1])
-    key = lambda c: (c["success_rate"], c["mean_return"])
+    key = lambda c: (c["clean_success_rate"], c["success_rate"], c["mean_return"])
     best = max(key(c) for c in selection["candidates"])
     chosen = next(c for c in selection["candidates"] if c["checkpoint"] == selection["chosen"])
     assert key(chosen) == best
@@ -468,6 +468,45 @@ def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
     next_stage = yaml.safe_load((runs / "pick" / "next" / "stage.yaml").read_text())
     assert next_stage["start_from"] == "base"
     assert json.loads((stage / "eval.json").read_text())["num_timesteps"] == chosen_model.num_timesteps
+
+
+def test_selection_ranks_a_collision_below_a_clean_lift():
+    from rs_panda_grasp.training.selection import selection_key
+
+    clean = {"success_rate": 0.9, "clean_success_rate": 0.9, "mean_return": 100.0}
+    colliding = {"success_rate": 1.0, "clean_success_rate": 0.8, "mean_return": 200.0}
+    older = {"success_rate": 0.95, "mean_return": 300.0}  # selection.json written before collisions were counted
+    assert selection_key(clean) > selection_key(colliding)
+    assert selection_key(older) > selection_key(clean)
+    assert selection_key({**clean, "mean_return": 101.0}) > selection_key(clean)
+
+
+def test_in_training_evaluation_counts_collisions_on_the_obstacle_scene(monkeypatch):
+    """evaluate_model's clean success: the scripted grasp between cylinders 5.6 cm from the cube's
+    centre touches them (no clean lift); at the paper's 13 cm it does not."""
+    from rs_panda_grasp.scripted import ScriptedGrasp
+    from rs_panda_grasp.training import evaluation
+
+    made = []
+    real_make_task = evaluation.make_task
+    monkeypatch.setattr(evaluation, "make_task", lambda *a, **k: made.append(real_make_task(*a, **k)) or made[-1])
+
+    class ScriptAsModel:
+        """Stands in for an SB3 model: the scripted grasp on the env evaluate_model made."""
+
+        def predict(self, obs, deterministic=True):
+            env = made[-1]
+            if env.timestep == 0:
+                self.script = ScriptedGrasp()
+                self.script.reset(env)
+            return self.script(obs), None
+
+    options = {"horizon": 200, "object_xy_range": [0.0, 0.0], "obstacle_gap": 0.056}
+    config = {"env": "PandaGraspObstacles", "env_options": options, "policy": {"squash": False}}
+    tight = evaluation.evaluate_model(ScriptAsModel(), None, config, 1, seed=0)
+    assert tight["per_episode"][0]["collision_steps"] > 0 and tight["clean_success_rate"] == 0.0
+    roomy = evaluation.evaluate_model(ScriptAsModel(), None, {**config, "env_options": {**options, "obstacle_gap": 0.13}}, 1, seed=0)
+    assert roomy["per_episode"][0]["collision_steps"] == 0 and roomy["clean_success_rate"] == roomy["success_rate"]
 
 
 def _poison_after(monkeypatch, optimizer_steps: int) -> None:

@@ -38,20 +38,30 @@ class ModelPolicy:
 
 def evaluate_model(model: Any, vecnorm: Any, stage_config: Mapping[str, Any], episodes: int, seed: int) -> dict[str, Any]:
     """Deterministic episodes ``seed``, ``seed + 1``, ... on a fresh task of the stage: success rate
-    (any success step), returns and steps with success, per episode and averaged."""
+    (any success step), the rate of successes without an obstacle collision, returns and steps
+    with success, per episode and averaged."""
     env = make_task(stage_config["env"], stage_config["env_options"])
     policy = ModelPolicy(model, vecnorm, tanh_in_env(stage_config))
     results = []
+    collisions = [0]
+
+    def count_collision(step: Any) -> None:
+        collisions[0] += int(step.info["collision"])
+
     try:
         for episode in range(episodes):
-            e = run_episode(env, policy, seed + episode)
-            results.append({"return": e.ret, "length": e.steps, "success": e.success, "success_steps": e.success_steps})
+            collisions[0] = 0
+            e = run_episode(env, policy, seed + episode, on_step=count_collision)
+            results.append({"return": e.ret, "length": e.steps, "success": e.success, "success_steps": e.success_steps,
+                            "collision_steps": collisions[0]})
     finally:
         env.close()
     n = max(len(results), 1)
     return {
         "episodes": len(results),
         "success_rate": sum(r["success"] for r in results) / n,
+        # lifted without touching an obstacle (equal to success_rate in scenes without obstacles)
+        "clean_success_rate": sum(r["success"] and not r["collision_steps"] for r in results) / n,
         "mean_return": sum(r["return"] for r in results) / n,
         "mean_success_steps": sum(r["success_steps"] for r in results) / n,
         "per_episode": results,

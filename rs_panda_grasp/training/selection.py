@@ -17,13 +17,22 @@ from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.evaluation import SELECTION_SEED_OFFSET, evaluate_model
 
 
+def selection_key(score: dict) -> tuple[float, float, float]:
+    """Rank of a checkpoint's score: lifts without an obstacle collision first (the obstacle
+    stage's goal; measured, success and return alone picked a checkpoint with 15/200 collision
+    episodes over the stage's last weights with 3/200), then lifts, then mean return. Scores
+    written before collisions were counted rank by success alone."""
+    return (score.get("clean_success_rate", score["success_rate"]), score["success_rate"], score["mean_return"])
+
+
 def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = print) -> Path:
     """Score every checkpoint and the last weights by a deterministic evaluation; copy the best to ``final/``.
 
     PPO's deterministic policy can swing between checkpoints (measured: success from q0 at 2.0M,
     2.25M and 2.75M steps, none at 2.5M and 3.0M), so the stage hands on its best evaluated weights
-    rather than its last. Score: success rate, then mean return; on a tie the later checkpoint.
-    Every score goes to ``selection.json``.
+    rather than its last. Score (:func:`selection_key`): successes without an obstacle collision,
+    then success rate, then mean return; on a tie the later checkpoint. Every score goes to
+    ``selection.json``.
     """
     cfg = stage.settings
     candidates = [*step_checkpoints(stage_dir), stage_dir / "last"]
@@ -34,10 +43,12 @@ def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = prin
         result = evaluate_model(model, vecnorm, stage.config, episodes, seed=cfg.seed + SELECTION_SEED_OFFSET)
         scores.append(
             {"checkpoint": str(path.relative_to(stage_dir)), "num_timesteps": int(model.num_timesteps),
-             "success_rate": result["success_rate"], "mean_return": result["mean_return"]}
+             "success_rate": result["success_rate"], "clean_success_rate": result["clean_success_rate"],
+             "mean_return": result["mean_return"]}
         )
-        log(f"  {scores[-1]['checkpoint']}: success {result['success_rate']:.0%}, return {result['mean_return']:.1f}")
-    best = max(range(len(scores)), key=lambda i: (scores[i]["success_rate"], scores[i]["mean_return"], i))
+        clean = "" if result["clean_success_rate"] == result["success_rate"] else f" ({result['clean_success_rate']:.0%} without a collision)"
+        log(f"  {scores[-1]['checkpoint']}: success {result['success_rate']:.0%}{clean}, return {result['mean_return']:.1f}")
+    best = max(range(len(scores)), key=lambda i: (*selection_key(scores[i]), i))
     chosen = candidates[best]
     atomic_dir(stage_dir / "final", lambda tmp: shutil.copytree(chosen, tmp, dirs_exist_ok=True))
     atomic_write_json(stage_dir / "selection.json", {"episodes": episodes, "chosen": scores[best]["checkpoint"], "candidates": scores})
