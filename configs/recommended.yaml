@@ -30,6 +30,9 @@
 #     sample stored and squashed on the way to the env, so PPO's ratio needs no atanh: with SB3's
 #     squashed distribution a first run of this config, whose cloned gripper mean had run to 38,
 #     overflowed (approx_kl inf) at its first update and lost every lift within 100k steps;
+#   * obstacle stage: DAgger on the obstacle scene (4 x 100 episodes, the warm-started policy acting)
+#     before its PPO steps: PPO alone from the base left 5/100 episodes with a collision, DAgger alone
+#     10/200, DAgger then PPO 3/200 (README, docs/measurements.md);
 #   * lift_height reward 2.0 (ours, as in practical_anneal): the paper pays nothing between grasping and
 #     the 0.1 m success height.
 # Everything else (controller, gains, 46-dim state, Eq. 1-7 terms, 600-step episodes, gamma, lambda,
