@@ -15,7 +15,8 @@ is the policy's: it already grasps, so its own states are the ones to label; the
 statistics stay those it was trained with, and the dataset holds this stage's labels only. Why:
 from the base policy, PPO alone with the collision penalty left 5/100 obstacle-scene episodes
 with a collision, and on the conveyor lifted 62%, where the teacher lifts 40/40 on each with no
-collision (README). The teacher is the script in its stateless mode (its stage chosen from the current state, not from
+collision (docs/measurements.md).
+The teacher is the script in its stateless mode (its stage chosen from the current state, not from
 the episode's history) holding the hand orientation of q0 (not the noisy start's), so labels are
 one function of the state: measured, the history-driven teacher let the cloned policy fall from
 84/100 lifts after round 1 to 17/100 after round 2, as its closing counter labelled "lift" in
