@@ -77,8 +77,13 @@ def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tole
     (joints 1, 3, 5, 7), 0.53 (joint 2), 0.45 (joint 4), 0.57 (joint 6). At the authors' q0,
     joint 4 sits 0.454 rad from its lower limit, just outside its band.
     """
-    band = tolerance * (high - low)
+    band = joint_limit_band(low, high, tolerance)
     return ((q - low) < band) | ((high - q) < band)
+
+
+def joint_limit_band(low: np.ndarray, high: np.ndarray, tolerance: float) -> np.ndarray:
+    """Width of each joint's limit band (rad): ``tolerance`` of its range (see ``joint_limit_proximity``)."""
+    return tolerance * (high - low)
 
 
 def joint_limit_penalty(near_limit: np.ndarray) -> float:
