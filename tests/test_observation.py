@@ -66,3 +66,39 @@ def test_robosuite_observables_and_gym_wrapper_give_the_same_vector(cube_env):
     default = GymWrapper(env)
     flat, *_ = default.step(a)
     np.testing.assert_allclose(flat, np.concatenate([env.state_vector()[36:], env.state_vector()[:36]]), atol=1e-12)
+
+
+def _dict_state(obs):
+    return np.concatenate([obs["robot0_proprio-state"], obs["object-state"]])
+
+
+def test_observation_dicts_are_the_current_state_at_every_step():
+    """The observables read one state computed per update: it must be this step's, on both step paths.
+
+    Compared at each step with the gym path's vector for the same actions from the same seeded start,
+    and with a state recomputed after a fresh ``mj_forward``.
+    """
+    import robosuite
+
+    from rs_panda_grasp.tasks import PandaGraspCube
+
+    actions = np.random.default_rng(3).uniform(-1, 1, (25, 8))
+    lean = PandaGraspCube(robots="Panda", seed=5)
+    gym_twin = PandaGraspCube(robots="Panda", seed=5)
+    generic = robosuite.make("PandaGraspCube", robots="Panda", lean_step=False, seed=5)
+    try:
+        obs, twin, obs_generic = lean.reset(), gym_twin.reset(), generic.reset()
+        np.testing.assert_array_equal(_dict_state(obs), gym_twin.state_vector())
+        np.testing.assert_array_equal(_dict_state(obs_generic), generic.state_vector())
+        for a in actions:
+            obs, *_ = lean.step(a)
+            vec, *_ = gym_twin.step_vector(a)
+            np.testing.assert_allclose(_dict_state(obs), vec, rtol=0, atol=1e-12)
+            obs_generic, *_ = generic.step(a)
+            got = _dict_state(obs_generic)
+            mujoco.mj_forward(generic._mj_model, generic._mj_data)
+            np.testing.assert_allclose(got, generic.state_vector(), rtol=0, atol=1e-12)
+        assert np.abs(vec[14:21]).max() > 0.01  # the arm moved: a stale state would have shown
+    finally:
+        for env in (lean, gym_twin, generic):
+            env.close()

@@ -248,10 +248,21 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
 
         @sensor(modality=modality)
         def state_part(obs_cache):
-            return self.state_vector()[part].copy()
+            return self._state[part].copy()  # computed once per update by _update_observables
 
         state_part.__name__ = key
         return state_part
+
+    def _update_observables(self, force: bool = False) -> None:
+        """Compute the 46-dim state once, then let robosuite's observables read their slices of it.
+
+        Each of the state's 11 observables used to call ``state_vector`` itself: 11 evaluations per
+        ``env.step``, most of the observation-dict path's cost. Computed here, right before robosuite
+        samples its observables, the state is as current as before.
+        """
+        if hasattr(self, "_state"):
+            self.state_vector()
+        super()._update_observables(force=force)
 
     def _reset_internal(self) -> None:
         super()._reset_internal()
@@ -348,7 +359,10 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
         """robosuite's step: (observation dict, reward, done, info)."""
         a = self._validate_action(action)
         if not self.lean_step:
-            return super().step(a)
+            _, reward, done, info = super().step(a)
+            # robosuite samples observables inside its substep loop, before _post_action's step1
+            # refreshes kinematics: sample again, so that observations are never a substep stale
+            return self._get_observations(force_update=True), reward, done, info
         if self.done:
             raise ValueError("executing action in terminated episode")
         self.timestep += 1
