@@ -77,7 +77,11 @@ def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tole
     (joints 1, 3, 5, 7), 0.53 (joint 2), 0.45 (joint 4), 0.57 (joint 6). At the authors' q0,
     joint 4 sits 0.454 rad from its lower limit, just outside its band.
     """
-    band = joint_limit_band(low, high, tolerance)
+    return inside_band(q, low, high, joint_limit_band(low, high, tolerance))
+
+
+def inside_band(q: np.ndarray, low: np.ndarray, high: np.ndarray, band: np.ndarray) -> np.ndarray:
+    """``joint_limit_proximity`` with the band precomputed (the task computes it once, not every step)."""
     return ((q - low) < band) | ((high - q) < band)
 
 
@@ -91,9 +95,19 @@ def joint_limit_penalty(near_limit: np.ndarray) -> float:
     return -float(np.count_nonzero(near_limit))
 
 
+def mean_abs(x: np.ndarray) -> float:
+    """mean |x|, without np.mean's Python wrapper (it runs several times a step)."""
+    return float(np.add.reduce(np.abs(x))) / len(x)
+
+
 def smoothness_penalty(qacc: np.ndarray) -> float:
     """p_sm = -tanh(mean |qddot|) over the arm joints (Eq. 6), qddot from MuJoCo's ``qacc``."""
-    return -math.tanh(float(np.add.reduce(np.abs(qacc))) / len(qacc))
+    return smoothness_penalty_of_mean(mean_abs(qacc))
+
+
+def smoothness_penalty_of_mean(mean_abs_qacc: float) -> float:
+    """p_sm from mean |qddot| already computed (the task logs that mean too)."""
+    return -math.tanh(mean_abs_qacc)
 
 
 def collision_penalty(collided: bool) -> float:
@@ -147,6 +161,28 @@ def validate_weights(weights: Mapping[str, float]) -> dict[str, float]:
             raise ValueError(f"reward weight for {name!r} must be a finite number, got {weight!r}")
         out[name] = float(weight)
     return out
+
+
+class WeightedSum:
+    """:func:`combine` for one weight mapping, its lookups done once: the task's per-step path.
+
+    Called with the term values in ``TERM_NAMES`` order, it returns what ``combine`` returns for
+    the same terms (tests/test_rewards.py checks the two agree).
+    """
+
+    def __init__(self, weights: Mapping[str, float]) -> None:
+        self.weights = {name: float(weights.get(name, 0.0)) for name in TERM_NAMES}
+        self._gates = {
+            phase: tuple(TERM_PHASE[name] is None or TERM_PHASE[name] == phase for name in TERM_NAMES) for phase in (REACH, LIFT)
+        }
+        self._w = tuple(self.weights.values())
+
+    def __call__(self, values: tuple[float, ...], phase: str) -> tuple[float, dict[str, float]]:
+        gated = [v if g else 0.0 for v, g in zip(values, self._gates[phase])]
+        total = 0.0
+        for w, v in zip(self._w, gated):
+            total += w * v
+        return total, dict(zip(TERM_NAMES, gated))
 
 
 def combine(terms: Mapping[str, float], weights: Mapping[str, float], phase: str) -> tuple[float, dict[str, float]]:

@@ -31,6 +31,28 @@ def test_combine_gates_by_phase():
     assert total == pytest.approx(0.5 + 0.5) and gated["reach_distance"] == 0.0
 
 
+def test_weighted_sum_is_combine_for_every_phase_and_weighting():
+    """The task's per-step combiner returns exactly what ``combine`` returns (same order of additions)."""
+    rng = np.random.default_rng(0)
+    for trial in range(50):
+        weights = {name: float(w) for name, w in zip(R.TERM_NAMES, rng.normal(size=len(R.TERM_NAMES))) if rng.uniform() < 0.7}
+        values = tuple(float(v) for v in rng.normal(size=len(R.TERM_NAMES)))
+        terms = dict(zip(R.TERM_NAMES, values))
+        for phase in (R.REACH, R.LIFT):
+            assert R.WeightedSum(weights)(values, phase) == R.combine(terms, weights, phase)
+    assert R.WeightedSum(R.BASELINE_WEIGHTS)(tuple(1.0 for _ in R.TERM_NAMES), R.REACH)[0] == pytest.approx(1.0)
+
+
+def test_inside_band_and_smoothness_of_mean_match_their_definitions():
+    low, high = np.array([-1.0, 0.0]), np.array([1.0, 3.0])
+    for q in (np.array([-0.71, 2.6]), np.array([0.0, 0.44]), np.array([0.69, 1.5])):
+        np.testing.assert_array_equal(
+            R.inside_band(q, low, high, R.joint_limit_band(low, high, 0.15)), R.joint_limit_proximity(q, low, high, 0.15)
+        )
+    qacc = np.array([0.3, -1.2, 0.0, 2.0, -0.1, 0.05, 0.7])
+    assert R.smoothness_penalty_of_mean(R.mean_abs(qacc)) == R.smoothness_penalty(qacc) == pytest.approx(-math.tanh(np.abs(qacc).mean()))
+
+
 def _place_object_at_grip_offset(env, offset):
     """Move the (free) object so that grip site - object = -offset... i.e. object = grip + offset."""
     d = env._mj_data
@@ -91,6 +113,14 @@ def test_reward_weights_are_configurable(make_env):
     env = make_env("PandaGraspCube", reward={"reach_distance": 2.0})
     reward, info = env._evaluate(np.array([0, 0, 0, 0, 0, 0, 0, -1.0]))
     assert reward == pytest.approx(2.0 * info["terms"]["reach_distance"])
+    # the per-step sum is built from the weights once: changing them in place would go unseen, so it is refused
+    with pytest.raises(TypeError):
+        env.reward_weights["reach_distance"] = 1.0
+    env.reward_weights = {"reach_distance": 3.0}
+    reward, info = env._evaluate(np.array([0, 0, 0, 0, 0, 0, 0, -1.0]))
+    assert reward == pytest.approx(3.0 * info["terms"]["reach_distance"])
+    with pytest.raises(ValueError, match="unknown reward term"):
+        env.reward_weights = {"reach_distanse": 1.0}
 
 
 def test_lift_height_term_function():

@@ -129,7 +129,9 @@ class JointVelocityLaw:
         self._sel = index_or_slice(self.dof)
         self._act_sel = index_or_slice(self.actuators)
         self._diff = np.zeros(n)
+        self._step = np.zeros(n)  # ref_goal - ref_prev of the current interval
         self._err = np.zeros(n)
+        self._bound: mujoco.MjData | None = None  # the data whose buffers the views below read
         #: Optional ``f(reference) -> reference`` applied at every physics tick (deploy_check's
         #: recorder and rate limiter); the interpolation then continues from what it returned.
         self.reference_hook: Callable[[np.ndarray], np.ndarray] | None = None
@@ -139,6 +141,7 @@ class JointVelocityLaw:
         self.ref_prev[:] = 0.0
         self.ref_goal[:] = 0.0
         self.reference[:] = 0.0
+        self._step[:] = 0.0
         self.substep = self.n_substeps
 
     def reset_to(self, reference: np.ndarray) -> None:
@@ -146,38 +149,61 @@ class JointVelocityLaw:
         self.ref_prev[:] = reference
         self.ref_goal[:] = reference
         self.reference[:] = reference
+        self._step[:] = 0.0
         self.substep = self.n_substeps
 
     def set_goal(self, arm_action: np.ndarray) -> None:
         """Start a new policy interval towards ``clip(arm_action, -1, 1) * max_joint_velocity``."""
         self.ref_prev[:] = self.reference
-        np.clip(arm_action, -1.0, 1.0, out=self.ref_goal)
-        self.ref_goal *= self.max_joint_velocity
+        goal = self.ref_goal
+        np.minimum(arm_action, 1.0, out=goal)  # np.clip's Python wrapper costs more than the clip
+        np.maximum(goal, -1.0, out=goal)
+        goal *= self.max_joint_velocity
+        np.subtract(goal, self.ref_prev, out=self._step)
         self.substep = 0
 
     def next_reference(self) -> np.ndarray:
         """Advance one physics substep along the linear interpolation and return the reference."""
         if self.substep < self.n_substeps:
             self.substep += 1
+        if self.reference_hook is None:
+            # the interval's (goal - prev) is computed once, in set_goal: the same numbers as before
+            np.multiply(self._step, self.substep / self.n_substeps, out=self._diff)
+            np.add(self.ref_prev, self._diff, out=self.reference)
+            return self.reference
+        # a hook may have moved the reference: interpolate from what it returned, as always
         frac = self.substep / self.n_substeps
         np.subtract(self.ref_goal, self.ref_prev, out=self._diff)
         self._diff *= frac
         np.add(self.ref_prev, self._diff, out=self.reference)
-        if self.reference_hook is not None:
-            self.reference[:] = self.reference_hook(self.reference)
+        self.reference[:] = self.reference_hook(self.reference)
         return self.reference
+
+    def _bind(self, data: mujoco.MjData) -> None:
+        """Views of ``data``'s joint rows (they follow MuJoCo's writes), taken once per MjData."""
+        sel = self._sel
+        self._qvel, self._bias, self._passive = data.qvel[sel], data.qfrc_bias[sel], data.qfrc_passive[sel]
+        self._vec_rows = self._vec[sel] if isinstance(sel, slice) else None
+        self._mv_rows = self._mv[sel] if isinstance(sel, slice) else None
+        self._bound = data
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
         """Torques for the current state; needs ``qM``, ``qfrc_bias`` and ``qfrc_passive`` current (mj_step1)."""
+        if data is not self._bound:
+            self._bind(data)
         sel, err, tau = self._sel, self._err, self.torques
-        np.subtract(qdot_ref, data.qvel[sel], out=err)
-        if isinstance(sel, slice):
-            np.multiply(self.kv, err, out=self._vec[sel])
-        else:
+        if self._vec_rows is None:  # joints not consecutive: index arrays copy, so read afresh
+            np.subtract(qdot_ref, data.qvel[sel], out=err)
             self._vec[sel] = self.kv * err
-        mujoco.mj_mulM(self.model, data, self._mv, self._vec)
-        np.add(self._mv[sel], data.qfrc_bias[sel], out=tau)
-        np.subtract(tau, data.qfrc_passive[sel], out=tau)
+            mujoco.mj_mulM(self.model, data, self._mv, self._vec)
+            np.add(self._mv[sel], data.qfrc_bias[sel], out=tau)
+            np.subtract(tau, data.qfrc_passive[sel], out=tau)
+        else:
+            np.subtract(qdot_ref, self._qvel, out=err)
+            np.multiply(self.kv, err, out=self._vec_rows)
+            mujoco.mj_mulM(self.model, data, self._mv, self._vec)
+            np.add(self._mv_rows, self._bias, out=tau)
+            np.subtract(tau, self._passive, out=tau)
         np.divide(qdot_ref, self.friction_smoothing, out=err)
         np.tanh(err, out=err)
         err *= self.frictionloss

@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any
 
 import mujoco
@@ -34,6 +35,7 @@ from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
 from robosuite.utils.observables import Observable, sensor
 
+from rs_panda_grasp import rewards as R
 from rs_panda_grasp.controllers.joint_velocity import (
     JointVelocityLaw,
     finger_targets,
@@ -59,6 +61,16 @@ __all__ = [
     "ACTION_DIM", "GYM_WRAPPER_KEYS", "LIFTED_HEIGHT", "OBJECT_KEYS", "PAPER_PHYSICS_TIMESTEP", "PAPER_Q0",
     "PROPRIO_KEYS", "STATE_DIM", "STATE_LAYOUT", "PandaGraspEnv",
 ]
+
+_SITE = mujoco.mjtObj.mjOBJ_SITE
+
+
+def _live_view(array: np.ndarray, selection: slice | np.ndarray, what: str) -> np.ndarray:
+    """``array[selection]`` as a view (it follows MuJoCo's writes); only a slice gives one."""
+    if not isinstance(selection, slice):
+        raise ValueError(f"{what}: the robot's indices are not consecutive, so no live view of MuJoCo's buffer exists")
+    return array[selection]
+
 
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
@@ -90,7 +102,7 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
         self.options = opts
         for name in _OPTION_ATTRIBUTES:  # the validated options the hooks read, as attributes
             setattr(self, name, getattr(opts, name))
-        self.reward_weights = opts.reward
+        self.reward_weights = opts.reward  # a read-only mapping; assign a new one to change weights
         self._controller_params = opts.controller_params()
         self._configure_extra(**extra)
         self._law: JointVelocityLaw | None = None
@@ -108,6 +120,16 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
             use_camera_obs=opts.use_camera_obs,
             **opts.robosuite_kwargs,
         )
+
+    @property
+    def reward_weights(self) -> Mapping[str, float]:
+        """The reward's weights by term name (read-only: assigning a new mapping rebuilds the per-step sum)."""
+        return self._reward_weights
+
+    @reward_weights.setter
+    def reward_weights(self, weights: Mapping[str, float]) -> None:
+        self._reward_weights = MappingProxyType(R.validate_weights(weights))
+        self._weighted_sum = R.WeightedSum(self._reward_weights)
 
     def initialize_time(self, control_freq: float) -> None:
         """robosuite's timing, with our ``physics_timestep`` (default 2 ms, the paper's) in MuJoCo's model."""
@@ -214,6 +236,19 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
         self._arm_qpos_sel = index_or_slice(self._arm_qpos)
         self._arm_dof_sel = index_or_slice(self._arm_dof)
         self._finger_qpos_sel = index_or_slice(self._finger_qpos)
+        self._joint_band = R.joint_limit_band(self._joint_low, self._joint_high, self.joint_limit_tolerance)
+        # Views into MuJoCo's buffers (they stay current as MuJoCo writes; rebuilt at every reset,
+        # since robosuite calls this hook then): the per-step reads skip pybind's attribute lookups.
+        d = self._mj_data
+        self._arm_qpos_view = _live_view(d.qpos, self._arm_qpos_sel, "arm qpos")
+        self._arm_qvel_view = _live_view(d.qvel, self._arm_dof_sel, "arm qvel")
+        self._arm_qacc_view = _live_view(d.qacc, self._arm_dof_sel, "arm qacc")
+        self._finger_qpos_view = _live_view(d.qpos, self._finger_qpos_sel, "finger qpos")
+        self._grip_xpos_view = d.site_xpos[self._grip_site]
+        self._grip_xmat_view = d.site_xmat[self._grip_site]
+        self._object_xpos_view = d.xpos[self._object_body]
+        self._object_xquat_view = d.xquat[self._object_body]
+        self._warning_numbers = d.warning.number
         self._state = np.zeros(STATE_DIM)
         self._vel6 = np.zeros(6)
         self._quat_wxyz = np.zeros(4)
@@ -309,24 +344,26 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
 
     def state_vector(self) -> np.ndarray:
         """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
-        m, d, s = self._mj_model, self._mj_data, self._state
-        q = d.qpos[self._arm_qpos_sel]
+        s, quat, vel6 = self._state, self._quat_wxyz, self._vel6
+        q = self._arm_qpos_view
         np.sin(q, out=s[S.SIN])
         np.cos(q, out=s[S.COS])
-        s[S.QVEL] = d.qvel[self._arm_dof_sel]
-        s[S.FINGERS] = d.qpos[self._finger_qpos_sel]
-        s[S.EEF] = d.site_xpos[self._grip_site]
-        mujoco.mju_mat2Quat(self._quat_wxyz, d.site_xmat[self._grip_site])
-        s[S.EEF_QUAT_XYZ] = self._quat_wxyz[1:]
-        s[S.EEF_QUAT_W] = self._quat_wxyz[0]
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, self._grip_site, self._vel6, 0)
-        s[S.LINVEL] = self._vel6[3:]
-        s[S.ANGVEL] = self._vel6[:3]
-        s[S.OBJECT] = d.xpos[self._object_body]
-        xq = d.xquat[self._object_body]
+        s[S.QVEL] = self._arm_qvel_view
+        s[S.FINGERS] = self._finger_qpos_view
+        eef = self._grip_xpos_view
+        s[S.EEF] = eef
+        mujoco.mju_mat2Quat(quat, self._grip_xmat_view)
+        s[S.EEF_QUAT_XYZ] = quat[1:]
+        s[S.EEF_QUAT_W] = quat[0]
+        mujoco.mj_objectVelocity(self._mj_model, self._mj_data, _SITE, self._grip_site, vel6, 0)
+        s[S.LINVEL] = vel6[3:]
+        s[S.ANGVEL] = vel6[:3]
+        obj = self._object_xpos_view
+        s[S.OBJECT] = obj
+        xq = self._object_xquat_view
         s[S.OBJECT_QUAT_XYZ] = xq[1:]
         s[S.OBJECT_QUAT_W] = xq[0]
-        s[S.TO_OBJECT] = s[S.EEF] - s[S.OBJECT]
+        np.subtract(eef, obj, out=s[S.TO_OBJECT])
         return s
 
     # ----------------------------------------------------------------- stepping

@@ -19,7 +19,7 @@ from rs_panda_grasp.tasks.state import ACTION_DIM, EEF_VELOCITY, GRIPPER, STATE_
 LIFTED_HEIGHT = 0.01
 
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
-_WARNING_INDEX = np.array([int(w) for w in _WARNINGS])
+_WARN_A, _WARN_B, _WARN_C = (int(w) for w in _WARNINGS)
 _TO_OBJECT = STATE_LAYOUT["gripper_to_object_pos"]
 
 
@@ -55,8 +55,8 @@ class GraspScoring:
         return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
 
     def _count_warnings(self) -> int:
-        number = self._mj_data.warning.number  # one array read, not three struct lookups
-        return int(number[_WARNING_INDEX].sum())
+        number = self._warning_numbers  # a view of MuJoCo's warning counters, cached at setup
+        return int(number[_WARN_A]) + int(number[_WARN_B]) + int(number[_WARN_C])
 
     def reward(self, action=None) -> float:
         """Weighted reward of the current state (robosuite hook)."""
@@ -80,36 +80,37 @@ class GraspScoring:
 
     def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
         d = self._mj_data
-        unstable = self._count_warnings() > self._warning_count or not bool(np.isfinite(d.qacc).all())
+        # a finite sum proves every qacc finite (MuJoCo flags |qacc| > 1e10 as BADQACC long before overflow)
+        unstable = self._count_warnings() > self._warning_count or not math.isfinite(float(np.add.reduce(d.qacc)))
         s = self.state_vector()
         dx, dy, dz = s[_TO_OBJECT].tolist()
         distance = math.sqrt(dx * dx + dy * dy + dz * dz)
         left, right = self.finger_contacts()
         height = self.object_height()
-        success = bool(left and right and height > self.lift_height)
+        grasped = left and right
+        success = bool(grasped and height > self.lift_height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[GRIPPER])
-        q = d.qpos[self._arm_qpos_sel]
-        near_limit = R.joint_limit_proximity(q, self._joint_low, self._joint_high, self.joint_limit_tolerance)
-        qacc = d.qacc[self._arm_dof_sel]
+        near_limit = R.inside_band(self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band)
+        mean_abs_qacc = R.mean_abs(self._arm_qacc_view)
         collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
         r_d = R.distance_reward(distance, self.distance_scale)
         r_v = R.velocity_reward(s[EEF_VELOCITY], distance, self.velocity_radius)
-        terms = {
-            "reach_distance": r_d,
-            "reach_velocity": r_v,
-            "reach_gripper_open": R.gripper_open_reward(grip),
-            "lift_distance": r_d,
-            "lift_velocity": r_v,
-            "lift_gripper_close": R.gripper_close_reward(grip),
-            "lift_contact": R.contact_reward(left, right),
-            "lift_success": R.success_reward(success),
-            "lift_height": R.lift_height_reward(left and right, height, self.lift_height),
-            "joint_limits": R.joint_limit_penalty(near_limit),
-            "smoothness": R.smoothness_penalty(qacc),
-            "collision": R.collision_penalty(collision is not None),
-        }
-        total, gated = R.combine(terms, self.reward_weights, phase)
+        values = (  # in rewards.TERM_NAMES order
+            r_d,  # reach_distance
+            r_v,  # reach_velocity
+            R.gripper_open_reward(grip),  # reach_gripper_open
+            r_d,  # lift_distance
+            r_v,  # lift_velocity
+            R.gripper_close_reward(grip),  # lift_gripper_close
+            R.contact_reward(left, right),  # lift_contact
+            R.success_reward(success),  # lift_success
+            R.lift_height_reward(grasped, height, self.lift_height),  # lift_height
+            R.joint_limit_penalty(near_limit),  # joint_limits
+            R.smoothness_penalty_of_mean(mean_abs_qacc),  # smoothness
+            R.collision_penalty(collision is not None),  # collision
+        )
+        total, gated = self._weighted_sum(values, phase)
         if unstable or not math.isfinite(total):
             total = 0.0
         info = {
@@ -118,11 +119,11 @@ class GraspScoring:
             "success": success,
             "left_finger_contact": left,
             "right_finger_contact": right,
-            "grasped": bool(left and right),
+            "grasped": grasped,
             "distance": distance,
             "object_height": height,
             "joints_near_limit": near_limit,  # a fresh array every step
-            "mean_abs_qacc": float(np.add.reduce(np.abs(qacc))) / len(qacc),
+            "mean_abs_qacc": mean_abs_qacc,
             "collision": collision is not None,
             "collision_pair": collision,
             "sim_unstable": bool(unstable),
