@@ -3,7 +3,8 @@
 Subclasses only say what to grasp (``_make_object``) and, for scenes, what else is on the
 table (``_make_scene_objects``). Everything else follows robosuite's hooks:
 ``_load_model`` builds the arena, robot and objects; ``_setup_references`` caches MuJoCo
-ids; ``_setup_observables`` exposes the paper's 46-dim state as robosuite observables;
+ids; ``_setup_observables`` exposes the paper's 46-dim state as robosuite observables
+(:mod:`~rs_panda_grasp.tasks.observation`);
 ``_reset_internal`` places robot and object; ``reward`` and ``_check_success`` score a step.
 
 The lean step path
@@ -21,19 +22,16 @@ controller (``PAPER_JOINT_VELOCITY``), which tests use to check the two paths ag
 from __future__ import annotations
 
 import math
-from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 from typing import Any
 
-import mujoco
 import numpy as np
 from robosuite.environments.base import REGISTERED_ENVS
 from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
 from robosuite.models.arenas import TableArena
 from robosuite.models.objects import MujocoObject
 from robosuite.models.tasks import ManipulationTask
-from robosuite.utils.observables import Observable, sensor
 
 from rs_panda_grasp import rewards as R
 from rs_panda_grasp.controllers.joint_velocity import (
@@ -42,8 +40,8 @@ from rs_panda_grasp.controllers.joint_velocity import (
     index_or_slice,
     paper_controller_config,
 )
-from rs_panda_grasp.tasks import state as S
 from rs_panda_grasp.tasks.options import PAPER_PHYSICS_TIMESTEP, PAPER_Q0, TaskOptions
+from rs_panda_grasp.tasks.observation import StateObservation
 from rs_panda_grasp.tasks.scoring import LIFTED_HEIGHT, GraspScoring
 from rs_panda_grasp.tasks.state import (
     ACTION_DIM,
@@ -62,16 +60,6 @@ __all__ = [
     "PROPRIO_KEYS", "STATE_DIM", "STATE_LAYOUT", "PandaGraspEnv",
 ]
 
-_SITE = mujoco.mjtObj.mjOBJ_SITE
-
-
-def _live_view(array: np.ndarray, selection: slice | np.ndarray, what: str) -> np.ndarray:
-    """``array[selection]`` as a view (it follows MuJoCo's writes); only a slice gives one."""
-    if not isinstance(selection, slice):
-        raise ValueError(f"{what}: the robot's indices are not consecutive, so no live view of MuJoCo's buffer exists")
-    return array[selection]
-
-
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
 _OPTION_ATTRIBUTES = (
@@ -80,7 +68,7 @@ _OPTION_ATTRIBUTES = (
 )
 
 
-class PandaGraspEnv(GraspScoring, ManipulationEnv):
+class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
     """A Panda grasps an object on a table and lifts it, driven by the paper's joint-velocity controller.
 
     Its options (all keyword) are :class:`~rs_panda_grasp.tasks.options.TaskOptions`, where each is
@@ -237,67 +225,13 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
         self._arm_dof_sel = index_or_slice(self._arm_dof)
         self._finger_qpos_sel = index_or_slice(self._finger_qpos)
         self._joint_band = R.joint_limit_band(self._joint_low, self._joint_high, self.joint_limit_tolerance)
-        # Views into MuJoCo's buffers (they stay current as MuJoCo writes; rebuilt at every reset,
-        # since robosuite calls this hook then): the per-step reads skip pybind's attribute lookups.
-        d = self._mj_data
-        self._arm_qpos_view = _live_view(d.qpos, self._arm_qpos_sel, "arm qpos")
-        self._arm_qvel_view = _live_view(d.qvel, self._arm_dof_sel, "arm qvel")
-        self._arm_qacc_view = _live_view(d.qacc, self._arm_dof_sel, "arm qacc")
-        self._finger_qpos_view = _live_view(d.qpos, self._finger_qpos_sel, "finger qpos")
-        self._grip_xpos_view = d.site_xpos[self._grip_site]
-        self._grip_xmat_view = d.site_xmat[self._grip_site]
-        self._object_xpos_view = d.xpos[self._object_body]
-        self._object_xquat_view = d.xquat[self._object_body]
-        self._warning_numbers = d.warning.number
-        self._state = np.zeros(STATE_DIM)
-        self._vel6 = np.zeros(6)
-        self._quat_wxyz = np.zeros(4)
+        self._setup_state_views()
 
     def _geom_mask(self, names: Sequence[str]) -> np.ndarray:
         mask = np.zeros(self._mj_model.ngeom, dtype=bool)
         for name in names:
             mask[self.sim.model.geom_name2id(name)] = True
         return mask
-
-    def _setup_observables(self) -> "OrderedDict[str, Observable]":
-        """Only our 46-dim state (plus robosuite's camera observables, if enabled).
-
-        Modalities ``robot0_proprio`` (36) and ``object`` (10) make robosuite's GymWrapper
-        concatenate exactly the paper's vector.
-        """
-        observables: OrderedDict[str, Observable] = OrderedDict()
-        for key in STATE_LAYOUT:
-            modality = "robot0_proprio" if key in PROPRIO_KEYS else "object"
-            name = f"robot0_{key}" if key in PROPRIO_KEYS else key
-            observables[name] = Observable(
-                name=name, sensor=self._state_sensor(key, modality), sampling_rate=self.control_freq
-            )
-        if self.use_camera_obs:
-            for name, obs in super()._setup_observables().items():
-                if obs.modality == "image":
-                    observables[name] = obs
-        return observables
-
-    def _state_sensor(self, key: str, modality: str):
-        part = STATE_LAYOUT[key]
-
-        @sensor(modality=modality)
-        def state_part(obs_cache):
-            return self._state[part].copy()  # computed once per update by _update_observables
-
-        state_part.__name__ = key
-        return state_part
-
-    def _update_observables(self, force: bool = False) -> None:
-        """Compute the 46-dim state once, then let robosuite's observables read their slices of it.
-
-        Each of the state's 11 observables used to call ``state_vector`` itself: 11 evaluations per
-        ``env.step``, most of the observation-dict path's cost. Computed here, right before robosuite
-        samples its observables, the state is as current as before.
-        """
-        if hasattr(self, "_state"):
-            self.state_vector()
-        super()._update_observables(force=force)
 
     def _reset_internal(self) -> None:
         super()._reset_internal()
@@ -341,30 +275,6 @@ class PandaGraspEnv(GraspScoring, ManipulationEnv):
     @property
     def n_substeps(self) -> int:
         return int(round(self.control_timestep / self.model_timestep))
-
-    def state_vector(self) -> np.ndarray:
-        """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
-        s, quat, vel6 = self._state, self._quat_wxyz, self._vel6
-        q = self._arm_qpos_view
-        np.sin(q, out=s[S.SIN])
-        np.cos(q, out=s[S.COS])
-        s[S.QVEL] = self._arm_qvel_view
-        s[S.FINGERS] = self._finger_qpos_view
-        eef = self._grip_xpos_view
-        s[S.EEF] = eef
-        mujoco.mju_mat2Quat(quat, self._grip_xmat_view)
-        s[S.EEF_QUAT_XYZ] = quat[1:]
-        s[S.EEF_QUAT_W] = quat[0]
-        mujoco.mj_objectVelocity(self._mj_model, self._mj_data, _SITE, self._grip_site, vel6, 0)
-        s[S.LINVEL] = vel6[3:]
-        s[S.ANGVEL] = vel6[:3]
-        obj = self._object_xpos_view
-        s[S.OBJECT] = obj
-        xq = self._object_xquat_view
-        s[S.OBJECT_QUAT_XYZ] = xq[1:]
-        s[S.OBJECT_QUAT_W] = xq[0]
-        np.subtract(eef, obj, out=s[S.TO_OBJECT])
-        return s
 
     # ----------------------------------------------------------------- stepping
     def _validate_action(self, action: Any) -> np.ndarray:
