@@ -132,6 +132,11 @@ class JointVelocityLaw:
         self._step = np.zeros(n)  # ref_goal - ref_prev of the current interval
         self._err = np.zeros(n)
         self._bound: mujoco.MjData | None = None  # the data whose buffers the views below read
+        self._ff_one = np.zeros(n)
+        #: One policy interval's references and their friction feed-forward, a row per substep.
+        self._fractions = (np.arange(1, self.n_substeps + 1) / self.n_substeps)[:, None]
+        self._refs = np.zeros((self.n_substeps, n))
+        self._ff = np.zeros((self.n_substeps, n))
         #: Optional ``f(reference) -> reference`` applied at every physics tick (deploy_check's
         #: recorder and rate limiter); the interpolation then continues from what it returned.
         self.reference_hook: Callable[[np.ndarray], np.ndarray] | None = None
@@ -189,6 +194,14 @@ class JointVelocityLaw:
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
         """Torques for the current state; needs ``qM``, ``qfrc_bias`` and ``qfrc_passive`` current (mj_step1)."""
+        ff = self._ff_one
+        np.divide(qdot_ref, self.friction_smoothing, out=ff)
+        np.tanh(ff, out=ff)
+        ff *= self.frictionloss
+        return self._torques(data, qdot_ref, ff)
+
+    def _torques(self, data: mujoco.MjData, qdot_ref: np.ndarray, friction_ff: np.ndarray) -> np.ndarray:
+        """``compute`` with the dry-friction feed-forward of ``qdot_ref`` already evaluated."""
         if data is not self._bound:
             self._bind(data)
         sel, err, tau = self._sel, self._err, self.torques
@@ -204,10 +217,7 @@ class JointVelocityLaw:
             mujoco.mj_mulM(self.model, data, self._mv, self._vec)
             np.add(self._mv_rows, self._bias, out=tau)
             np.subtract(tau, self._passive, out=tau)
-        np.divide(qdot_ref, self.friction_smoothing, out=err)
-        np.tanh(err, out=err)
-        err *= self.frictionloss
-        tau += err
+        tau += friction_ff
         np.maximum(tau, self.torque_low, out=tau)  # np.clip's Python wrapper costs more than the clip
         np.minimum(tau, self.torque_high, out=tau)
         return tau
@@ -217,13 +227,29 @@ class JointVelocityLaw:
 
         ``mj_step1`` after the integration leaves kinematics, contacts, ``qM`` and ``qfrc_bias``
         current, so the next substep's torques need no extra ``mj_forward`` and observations are
-        never a substep stale.
+        never a substep stale. Right after ``set_goal`` (and with no reference hook) the interval's
+        references and their friction feed-forward are evaluated for all substeps at once: the same
+        numbers ``next_reference`` and ``compute`` give one substep at a time, in fewer numpy calls.
         """
         ctrl, act = data.ctrl, self._act_sel
-        for _ in range(self.n_substeps):
-            ctrl[act] = self.compute(data, self.next_reference())
+        if self.reference_hook is not None or self.substep != 0:
+            for _ in range(self.n_substeps):
+                ctrl[act] = self.compute(data, self.next_reference())
+                mujoco.mj_step2(model, data)
+                mujoco.mj_step1(model, data)
+            return
+        refs, ff = self._refs, self._ff
+        np.multiply(self._fractions, self._step, out=refs)  # row k: (k + 1) / n of (goal - prev)
+        refs += self.ref_prev
+        np.divide(refs, self.friction_smoothing, out=ff)
+        np.tanh(ff, out=ff)
+        ff *= self.frictionloss
+        for k in range(self.n_substeps):
+            ctrl[act] = self._torques(data, refs[k], ff[k])
             mujoco.mj_step2(model, data)
             mujoco.mj_step1(model, data)
+        self.reference[:] = refs[-1]
+        self.substep = self.n_substeps
 
 
 class PaperJointVelocityController(Controller):

@@ -43,6 +43,8 @@ class StateObservation:
         self._object_xpos_view = d.xpos[self._object_body]
         self._object_xquat_view = d.xquat[self._object_body]
         self._warning_numbers = d.warning.number
+        self._qacc_view = d.qacc
+        self._contact_code_list = self._contact_code.tolist()  # finger_contacts reads Python ints
         self._state = np.zeros(STATE_DIM)
         self._vel6 = np.zeros(6)
         self._quat_wxyz = np.zeros(4)

@@ -30,15 +30,21 @@ class GraspScoring:
         """(left, right): whether each finger touches the object, from MuJoCo's contact list.
 
         Each geom carries a code (left finger 1, right finger 2, object 4); a contact's two codes
-        sum to 5 exactly for left-finger/object and to 6 for right-finger/object, so one
-        ``bincount`` over the contact list answers both.
+        sum to 5 exactly for left-finger/object and to 6 for right-finger/object. A plain loop over
+        the contact pairs beats numpy's per-call overhead at the dozen contacts a grasp scene has.
         """
         d = self._mj_data
         if d.ncon == 0:
             return False, False
-        sums = self._contact_code[d.contact.geom].sum(axis=1)
-        counts = np.bincount(sums, minlength=7)
-        return bool(counts[5]), bool(counts[6])
+        code = self._contact_code_list
+        left = right = False
+        for g1, g2 in d.contact.geom.tolist():
+            pair = code[g1] + code[g2]
+            if pair == 5:
+                left = True
+            elif pair == 6:
+                right = True
+        return left, right
 
     def obstacle_collision(self, object_lifted: bool) -> tuple[str, str] | None:
         """The first (geom, geom) pair where the robot, or the lifted object, touches an obstacle."""
@@ -79,21 +85,20 @@ class GraspScoring:
         return float(self._mj_data.xpos[self._object_body][2] - self.object_rest_z)
 
     def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
-        d = self._mj_data
         # a finite sum proves every qacc finite (MuJoCo flags |qacc| > 1e10 as BADQACC long before overflow)
-        unstable = self._count_warnings() > self._warning_count or not math.isfinite(float(np.add.reduce(d.qacc)))
+        unstable = self._count_warnings() > self._warning_count or not math.isfinite(float(np.add.reduce(self._qacc_view)))
         s = self.state_vector()
         dx, dy, dz = s[_TO_OBJECT].tolist()
         distance = math.sqrt(dx * dx + dy * dy + dz * dz)
         left, right = self.finger_contacts()
-        height = self.object_height()
+        height = float(self._object_xpos_view[2] - self.object_rest_z)  # object_height(), inline
         grasped = left and right
         success = bool(grasped and height > self.lift_height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[GRIPPER])
         near_limit = R.inside_band(self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band)
         mean_abs_qacc = R.mean_abs(self._arm_qacc_view)
-        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
+        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT) if self._has_obstacles else None
         r_d = R.distance_reward(distance, self.distance_scale)
         r_v = R.velocity_reward(s[EEF_VELOCITY], distance, self.velocity_radius)
         values = (  # in rewards.TERM_NAMES order

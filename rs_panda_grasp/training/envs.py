@@ -55,9 +55,9 @@ class EpisodeStats(gym.Wrapper):
         self._return += reward
         self._length += 1
         self._success_steps += info["success"]
-        terms = self._terms
+        terms = self._terms  # holds every term name (TERM_NAMES), as every step's info does
         for name, value in info["terms"].items():
-            terms[name] = terms.get(name, 0.0) + value
+            terms[name] += value
         if not (terminated or truncated):
             return obs, reward, terminated, truncated, {}
         episode_stats = {
