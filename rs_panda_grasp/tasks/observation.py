@@ -45,6 +45,9 @@ class StateObservation:
         self._warning_numbers = d.warning.number
         self._qacc_view = d.qacc
         self._contact_code_list = self._contact_code.tolist()  # finger_contacts reads Python ints
+        self._obstacle_list = self._is_obstacle.tolist()  # and obstacle_collision Python bools
+        self._robot_list = self._is_robot.tolist()
+        self._robot_or_object_list = (self._is_robot | self._is_object).tolist()
         self._state = np.zeros(STATE_DIM)
         self._vel6 = np.zeros(6)
         self._quat_wxyz = np.zeros(4)

@@ -51,14 +51,12 @@ class GraspScoring:
         d = self._mj_data
         if d.ncon == 0 or not self._has_obstacles:
             return None
-        g1 = d.contact.geom1
-        g2 = d.contact.geom2
-        hitter = self._is_robot | (self._is_object if object_lifted else False)
-        hits = (self._is_obstacle[g1] & hitter[g2]) | (self._is_obstacle[g2] & hitter[g1])
-        if not hits.any():
-            return None
-        i = int(np.flatnonzero(hits)[0])
-        return (self.sim.model.geom_id2name(int(g1[i])), self.sim.model.geom_id2name(int(g2[i])))
+        obstacle = self._obstacle_list
+        hitter = self._robot_or_object_list if object_lifted else self._robot_list
+        for g1, g2 in d.contact.geom.tolist():  # a loop over Python lists: see finger_contacts
+            if (obstacle[g1] and hitter[g2]) or (obstacle[g2] and hitter[g1]):
+                return (self.sim.model.geom_id2name(g1), self.sim.model.geom_id2name(g2))
+        return None
 
     def _count_warnings(self) -> int:
         number = self._warning_numbers  # a view of MuJoCo's warning counters, cached at setup
