@@ -8,6 +8,7 @@ Rows, all measured in this one run, on the default stage config (Table 4 hyperpa
 * env only: one GraspGymEnv, random actions, one process (the bound for anything below);
 * VecEnv only: n envs in a DummyVecEnv with EpisodeStats and VecNormalize, random actions;
 * PPO training steps/s (DummyVecEnv, and SubprocVecEnv when asked), after one warm-up rollout;
+* PPO's update alone (``model.train()`` on one rollout), and the ceiling it puts on PPO's rate;
 * PPO with the clipped Gaussian instead of the tanh-squashed one (same n_envs as the first row);
 * SAC training steps/s after its replay buffer holds ``learning_starts`` steps, one row per
   implementation (``--sac-options``): ``sb3`` (stable-baselines3's SAC, as ``sac.backend: sb3``
@@ -97,6 +98,26 @@ def training_rate(overrides: dict[str, Any], warmup: int, measured: int, prepare
         model.learn(measured, reset_num_timesteps=False)
     venv.close()
     return timer.rates(model.num_timesteps - start)
+
+
+def ppo_update_seconds(n_envs: int, repeats: int = 3) -> float:
+    """Wall seconds of one PPO update (``model.train()``) on one rollout of the default stage, best of ``repeats``.
+
+    Beside the env-only rate this bounds PPO's rate whatever the VecEnv costs: with free stepping and
+    free forward passes, PPO would run at env_time / (env_time + update_time) of env only.
+    """
+    stage = make_stage({"n_envs": n_envs})
+    th.set_num_threads(stage.settings.torch_threads)
+    venv = make_vec_env(stage)
+    model, _ = build_model(stage, venv)
+    model.learn(stage.n_steps() * n_envs)  # one rollout collected and trained on: the buffer is full
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        model.train()
+        best = min(best, time.perf_counter() - t0)
+    venv.close()
+    return best
 
 
 def _fused_adam(model: Any) -> None:
@@ -232,6 +253,17 @@ def main(argv: list[str] | None = None) -> int:
         report(f"VecEnv stack only, DummyVecEnv x{n}, random actions", vec_env_rate(n, args.env_steps))
     for n in args.ppo_envs:
         report(f"PPO training, DummyVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n}, 1800, measured))
+    if args.ppo_envs:
+        n = args.ppo_envs[0]
+        stage = make_stage({"n_envs": n})
+        rollout = stage.n_steps() * n
+        update = ppo_update_seconds(n)
+        env_time = rollout / rows[0]["steps_per_s"]
+        ceiling = env_time / (env_time + update)
+        rows.append({"row": f"PPO update alone, one {rollout}-step rollout, DummyVecEnv x{n}", "update_seconds": round(update, 4),
+                     "ceiling_of_env_only": round(ceiling, 4)})
+        print(f"  PPO update alone: {update:.3f} s per {rollout}-step rollout against {env_time:.3f} s of env steps:"
+              f" PPO <= {ceiling:.1%} of env only even with free VecEnv and forward passes", flush=True)
     if args.ppo_envs and not args.no_clip_row:
         n = args.ppo_envs[0]
         report(f"PPO training, DummyVecEnv x{n}, clipped Gaussian", training_rate({"n_envs": n, "policy": {"squash": False}}, 1800, measured))

@@ -1,0 +1,25 @@
+"""The benchmarks run and report what the README quotes (rates are not asserted: the machine is shared)."""
+
+import json
+
+from rs_panda_grasp import bench, bench_train
+
+
+def test_bench_train_rows_and_the_ppo_update_ceiling(tmp_path):
+    out = tmp_path / "rows.json"
+    assert bench_train.main(["--env-steps", "300", "--ppo-envs", "2", "--rollouts", "1", "--sac-envs", "--no-clip-row",
+                             "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())
+    names = [r["row"] for r in rows]
+    assert names[0].startswith("env only") and rows[0]["of_env_only"] == 1.0
+    assert any(n.startswith("PPO training") for n in names) and any(n.startswith("VecEnv stack only") for n in names)
+    ppo = next(r for r in rows if r["row"].startswith("PPO training"))
+    assert 0.0 < ppo["of_env_only"] < 1.5 and ppo["steps_per_s"] > 0
+    update = next(r for r in rows if r["row"].startswith("PPO update alone"))
+    assert update["update_seconds"] > 0.0 and 0.0 < update["ceiling_of_env_only"] < 1.0
+
+
+def test_bench_gym_path_row_beside_its_own_bound():
+    results = bench.run(steps=300, tasks=["PandaGraspCube"], repeats=1)
+    assert results["PandaGraspCube (gym path)"] > 0 and results["PandaGraspCube (raw mj_step bound)"] > 0
+    assert results["PandaGraspCube (robosuite env.step, obs dict)"] > 0 and results["stock Lift OSC_POSE"] > 0
