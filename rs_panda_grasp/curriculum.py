@@ -70,10 +70,10 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
 
     run_dir = runs_dir / cur.run
     results: dict[str, dict] = {}
-    for stage in cur.stages:
+    for position, stage in enumerate(cur.stages, 1):  # --stages may have kept only some of the config's
         stage_dir = run_dir / stage.name
         s = stage.settings
-        head = f"[{stage.index + 1}/{len(cur.stages)}] {stage.name}: {s.algo.upper()} on {s.env}, {s.timesteps:,} steps"
+        head = f"[{position}/{len(cur.stages)}] {stage.name}: {s.algo.upper()} on {s.env}, {s.timesteps:,} steps"
         if (stage_dir / "DONE").is_file():
             print(f"{head}: done, skipping", flush=True)
             continue

@@ -136,6 +136,9 @@ def test_seed_and_stages_flags_run_one_stage_under_seed_folder(tmp_path, capsys)
     stage = runs / "seeded" / "seed_1" / "base"
     assert (stage / "DONE").is_file() and not (runs / "seeded" / "seed_1" / "later").exists()
     assert yaml.safe_load((stage / "stage.yaml").read_text())["seed"] == 1
+    capsys.readouterr()
+    assert curriculum([str(path), "--runs-dir", str(runs), "--seed", "1", "--stages", "later", "--no-progress"]) == 0
+    assert "[1/1] later:" in capsys.readouterr().out  # counted among the stages run, not the config's
     assert curriculum([str(path), "--runs-dir", str(runs), "--stages", "nope"]) == 2
     assert "unknown stage" in capsys.readouterr().err
 
