@@ -4,7 +4,7 @@
 #   python -m rs_panda_grasp.curriculum configs/recommended.yaml --seed 1 --stages base   (second seed)
 # Departures from the paper (configs/full.yaml stays the paper's), each with its reason:
 #   * env PandaGraspAnyObject: the object family (6 cm cube, 4 cm cube, cylinder, screwdriver) is drawn
-#     per episode (the base stage draws the 6 cm cube twice as often), its position uniform in +-9 cm (the robust distribution R is +-8 cm), 2% joint noise:
+#     per episode, its position uniform in +-9 cm (the robust distribution R is +-8 cm), 2% joint noise:
 #     the shipped practical_anneal policy, trained on one fixed start, lifted 1/40 on R and 0/40 on the
 #     other objects (issue 8), i.e. it replayed one trajectory;
 #   * pretrain (training/pretrain.py): the actor starts as a DAgger clone of the scripted grasp and the
@@ -56,15 +56,12 @@ stages:
     timesteps: 300000
     # teacher limit_push 2.0: the script pushes joints out of the limit band (scripted.py); measured on
     # the cube on R, 40 episodes (seeds 424242+): band 17.4% -> 4.1% of steps, lifts 36/40 -> 39/40
+    # Not levers (docs/measurements.md): 16 rounds instead of 8 (cube on R 92% / 84.5%), drawing the
+    # 6 cm cube twice as often (93.5% / 92.5%, but the nominal cube with noise 92.5%: a wash).
     # 15 fitting epochs a round (the default): 40 did not help. Cube on R / nominal cube with 2% noise,
     # 200 episodes (seeds 424242+), training seeds 0 and 1: 15 epochs 90% 92% / 95% 94%; 40 epochs
     # 88% 90% / 90% 94% (and 10 min more per seed); one probe at 30 epochs 94% / 96% (seed 0)
     pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
-    # the 6 cm cube drawn twice as often as each other object (2/5 of the episodes): it is the one
-    # object below 95% (its misses sit at the -y side of R, mostly the clone's imitation error there).
-    # Cube on R, 200 episodes, seeds 424242+, the clone: uniform draw 90% / 92% (seeds 0 / 1), cube
-    # weighted 93.5% / 93.5%; 16 uniform rounds instead of 8 gave 92% / 84.5% (docs/measurements.md)
-    env_options: {objects: [cube, cube, small_cube, cylinder, screwdriver]}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
   - name: redundancy
