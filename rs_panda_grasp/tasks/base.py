@@ -318,6 +318,7 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         reward, done, info = self._post_action(a)
         if self.viewer is not None and self.renderer != "mujoco":
             self.viewer.update()
+        self._state_is_current = True  # _evaluate computed it from this data: the observables need not again
         return self._get_observations(force_update=True), reward, done, info
 
     def step_vector(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:

@@ -49,6 +49,8 @@ class StateObservation:
         self._robot_list = self._is_robot.tolist()
         self._robot_or_object_list = (self._is_robot | self._is_object).tolist()
         self._state = np.zeros(STATE_DIM)
+        #: Set by the lean ``step`` when its reward has just computed the state from this very data.
+        self._state_is_current = False
         self._vel6 = np.zeros(6)
         self._quat_wxyz = np.zeros(4)
 
@@ -88,8 +90,9 @@ class StateObservation:
         ``env.step``, most of the observation-dict path's cost. Computed here, right before robosuite
         samples its observables, the state is as current as before.
         """
-        if hasattr(self, "_state"):
+        if hasattr(self, "_state") and not self._state_is_current:
             self.state_vector()
+        self._state_is_current = False  # good for this one update only
         super()._update_observables(force=force)
 
     # ----------------------------------------------------------------- state
