@@ -171,17 +171,12 @@ class JointVelocityLaw:
         """Advance one physics substep along the linear interpolation and return the reference."""
         if self.substep < self.n_substeps:
             self.substep += 1
-        if self.reference_hook is None:
-            # the interval's (goal - prev) is computed once, in set_goal: the same numbers as before
-            np.multiply(self._step, self.substep / self.n_substeps, out=self._diff)
-            np.add(self.ref_prev, self._diff, out=self.reference)
-            return self.reference
-        # a hook may have moved the reference: interpolate from what it returned, as always
-        frac = self.substep / self.n_substeps
-        np.subtract(self.ref_goal, self.ref_prev, out=self._diff)
-        self._diff *= frac
+        # (goal - prev) of the interval, computed once in set_goal; a hook changes the reference
+        # only, so the next interval starts from what it returned
+        np.multiply(self._step, self.substep / self.n_substeps, out=self._diff)
         np.add(self.ref_prev, self._diff, out=self.reference)
-        self.reference[:] = self.reference_hook(self.reference)
+        if self.reference_hook is not None:
+            self.reference[:] = self.reference_hook(self.reference)
         return self.reference
 
     def _bind(self, data: mujoco.MjData) -> None:

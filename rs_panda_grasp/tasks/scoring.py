@@ -80,7 +80,7 @@ class GraspScoring:
 
     def object_height(self) -> float:
         """Object height above its rest height, metres."""
-        return float(self._mj_data.xpos[self._object_body][2] - self.object_rest_z)
+        return float(self._object_xpos_view[2] - self.object_rest_z)
 
     def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
         # a finite sum proves every qacc finite (MuJoCo flags |qacc| > 1e10 as BADQACC long before overflow)
@@ -89,14 +89,14 @@ class GraspScoring:
         dx, dy, dz = s[_TO_OBJECT].tolist()
         distance = math.sqrt(dx * dx + dy * dy + dz * dz)
         left, right = self.finger_contacts()
-        height = float(self._object_xpos_view[2] - self.object_rest_z)  # object_height(), inline
+        height = self.object_height()
         grasped = left and right
         success = bool(grasped and height > self.lift_height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[GRIPPER])
         near_limit = R.inside_band(self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band)
         mean_abs_qacc = R.mean_abs(self._arm_qacc_view)
-        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT) if self._has_obstacles else None
+        collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
         r_d = R.distance_reward(distance, self.distance_scale)
         r_v = R.velocity_reward(s[EEF_VELOCITY], distance, self.velocity_radius)
         values = (  # in rewards.TERM_NAMES order
