@@ -61,7 +61,7 @@ stages:
     # 15 fitting epochs a round (the default): 40 did not help. Cube on R / nominal cube with 2% noise,
     # 200 episodes (seeds 424242+), training seeds 0 and 1: 15 epochs 90% 92% / 95% 94%; 40 epochs
     # 88% 90% / 90% 94% (and 10 min more per seed); one probe at 30 epochs 94% / 96% (seed 0)
-    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
+    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
   - name: redundancy

@@ -69,6 +69,17 @@ class ScriptedGrasp:
     #: Slope of the descent cone: how far off the object's axis (m per m of height) the hand may be
     #: and still start down. Wide is fast; narrow keeps the fingertips off the object's top edge.
     descend_cone: float = 0.3
+    #: Descent funnel: while descending, the hand goes no lower than this many m above the grasp point
+    #: per m of horizontal error beyond ``funnel_tolerance`` (0: off, straight down); it holds its height
+    #: rather than rising, which would make a lagging hand oscillate. The hand lags the object's xy
+    #: under the paper's velocity gains; coming down 1 cm off the 6 cm cube's axis puts a fingertip on
+    #: its top edge and the grasp 2 cm too high, which slips at the lift.
+    descend_funnel: float = 0.0
+    funnel_tolerance: float = 0.004
+    #: The funnel applies to objects at least this tall: the 6 cm cube's top edge catches a lagging
+    #: finger (1 cm of clearance a side); on the 3 cm cylinder and the lying screwdriver the funnel made
+    #: the fingers start closing above the object (cylinder on R: 197 -> 180 of 200 lifts).
+    funnel_min_object_height: float = 0.05
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -80,6 +91,10 @@ class ScriptedGrasp:
         self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
         self._jacp = np.zeros((3, env._mj_model.nv))
         self._jacr = np.zeros((3, env._mj_model.nv))
+
+    def _object_height_m(self) -> float:
+        """The object's height at rest: twice its centre's height above what it stands on."""
+        return 2.0 * (self.env.object_rest_z - self.env._object_support_z())
 
     def _joint_velocity(self, v_lin: np.ndarray) -> np.ndarray:
         env = self.env
@@ -160,6 +175,10 @@ class ScriptedGrasp:
                 self.stage = "descend"
         if self.stage == "descend":
             target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
+            if self.descend_funnel > 0.0 and self._object_height_m() >= self.funnel_min_object_height:
+                off_axis = max(float(np.linalg.norm(grip[:2] - self.target_xy)) - self.funnel_tolerance, 0.0)
+                floor = target[2] + min(self.descend_funnel * off_axis, self.approach_height)
+                target[2] = max(target[2], min(floor, grip[2]))
             if np.linalg.norm(target - grip) < 0.008 and not self.stateless:
                 self.stage, self.counter = "close", 0
         if self.stage == "close":
