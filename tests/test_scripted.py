@@ -1,6 +1,10 @@
 """A Jacobian-based scripted grasp proves the task solvable and success detected."""
 
-from rs_panda_grasp.scripted import ScriptedGrasp, run_scripted_episode
+import numpy as np
+
+from rs_panda_grasp import rollout
+from rs_panda_grasp.gym_env import make_task
+from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation, run_scripted_episode
 
 
 def test_scripted_grasp_lifts_the_cube_and_succeeds(cube_env):
@@ -19,3 +23,39 @@ def test_scripted_grasp_without_lift_is_not_successful(cube_env):
     assert result["final_info"]["grasped"], "it does grasp the cube"
     assert not result["success"] and result["success_steps"] == 0
     assert result["max_object_height"] < 0.02
+
+
+def _teacher_episode(env_name: str, options: dict, seed: int, **teacher) -> tuple[bool, np.ndarray]:
+    """One episode of the stateless teacher (as DAgger labels with it); its success and its actions."""
+    env = make_task(env_name, options)
+    env.reset()
+    script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True, limit_push=2.0, **teacher)
+    actions: list[np.ndarray] = []
+
+    class Recorded:
+        def reset(self, task) -> None:
+            script.reset(task)
+
+        def __call__(self, obs: np.ndarray) -> np.ndarray:
+            actions.append(script(obs))
+            return actions[-1]
+
+    episode = rollout.run_episode(env, Recorded(), seed)
+    env.close()
+    return episode.success, np.array(actions)
+
+
+def test_descent_funnel_keeps_a_lagging_finger_off_the_tall_cubes_top_edge():
+    # seed 424312, nominal cube with 2% joint noise: coming straight down 1 cm off the cube's axis,
+    # a fingertip lands on the top edge, the grasp is 2 cm too high and slips at the lift
+    noisy = {"joint_noise": 0.02}
+    straight, _ = _teacher_episode("PandaGraspCube", noisy, 424312)
+    funnel, _ = _teacher_episode("PandaGraspCube", noisy, 424312, descend_funnel=4.0)
+    assert not straight and funnel
+
+
+def test_descent_funnel_leaves_short_objects_alone():
+    options = {"joint_noise": 0.02, "object_xy_range": [0.08, 0.08]}
+    _, straight = _teacher_episode("PandaGraspCylinder", options, 424243)
+    _, funnel = _teacher_episode("PandaGraspCylinder", options, 424243, descend_funnel=4.0)
+    np.testing.assert_array_equal(straight, funnel)
