@@ -83,7 +83,7 @@ stages:
     # labels): PPO alone from the previous base left 5/100 episodes with a collision (target 0 in 200);
     # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+).
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
-    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0}}
+    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     timesteps: 240000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
     ppo: {gae_lambda: 0.99}

@@ -21,5 +21,5 @@ stages:
   - name: all_penalties
     env: PandaGraspObstacles
     timesteps: 1200000
-    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0}}
+    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     env_options: {object_xy_range: [0.0, 0.0], reward: {lift_height: 2.0, joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}

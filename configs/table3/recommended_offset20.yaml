@@ -23,6 +23,6 @@ stages:
     # DAgger from the base first (training/pretrain.py, warm start): the PPO-only fine-tune of the previous
     # base (240k steps) took the moving cube from 68% to 62% and +20 cm from 51% to 97%; the teacher lifts
     # the moving cube 40/40 (seeds 424242+). Budget: 5 + 180 episodes of 600 steps + 134,400 PPO steps.
-    pretrain: {rounds: 3, episodes_per_round: 60, teacher: {limit_push: 2.0}}
+    pretrain: {rounds: 3, episodes_per_round: 60, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     timesteps: 120000
     env_options: {object_offset: [0.0, 0.20]}
