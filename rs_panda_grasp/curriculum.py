@@ -45,6 +45,15 @@ def _usage(parser: argparse.ArgumentParser) -> str:
     return "\n".join(lines)
 
 
+def _same_start_form(stage_config: dict, cur: Curriculum) -> dict:
+    """``start_from`` naming a checkpoint, resolved: an absolute path (older stage.yaml files) and the
+    same path relative to the working directory are the same start."""
+    start = stage_config.get("start_from")
+    if start is not None and start not in {s.name for s in cur.stages}:
+        stage_config = {**stage_config, "start_from": str(Path(start).resolve())}
+    return stage_config
+
+
 def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
     """Refuse to continue a run whose finished or started stages were made by a different config."""
     for stage in cur.stages:
@@ -52,8 +61,8 @@ def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
         if not existing.is_file():
             continue
         # a key added to the schema since that run, at its default, is no difference
-        before = deep_merge(STAGE_DEFAULTS, yaml.safe_load(existing.read_text()))
-        now = yaml.safe_load(stage_yaml(stage))
+        before = _same_start_form(deep_merge(STAGE_DEFAULTS, yaml.safe_load(existing.read_text())), cur)
+        now = _same_start_form(yaml.safe_load(stage_yaml(stage)), cur)
         if before != now:
             keys = sorted(k for k in set(before) | set(now) if before.get(k) != now.get(k))
             raise ConfigError(

@@ -631,3 +631,28 @@ def test_scripted_start_schedule_reaches_the_envs_during_training(tmp_path, monk
         assert [p for p, _ in resets] == [1.0, *schedule]
         assert all(taken == 5 for p, taken in resets if p == 1.0)  # certain warm starts, 5 scripted steps
     assert json.loads((tmp_path / "stage" / "final" / "checkpoint.json").read_text())["num_timesteps"] == 400
+
+
+def test_a_checkpoint_start_is_compared_as_a_path_not_as_text(tiny_run, tmp_path, monkeypatch, capsys):
+    """stage.yaml keeps ``start_from`` as written; a rerun giving the same checkpoint relative to the
+    working directory (a fresh clone) or absolute (older runs) is the same stage; another one is not."""
+    config, runs, run = tiny_run
+    adapt = yaml.safe_load(yaml.safe_dump(TINY))
+    adapt["run"] = "adapt"
+    adapt["stages"] = [{**adapt["stages"][0], "name": "moved", "start_from": str(run / "base")}]
+    absolute = tmp_path / "adapt_absolute.yaml"
+    absolute.write_text(yaml.safe_dump(adapt))
+    assert main([str(absolute), "--runs-dir", str(runs), "--no-progress"]) == 0
+    written = yaml.safe_load((runs / "adapt" / "moved" / "stage.yaml").read_text())
+    assert written["start_from"] == str(run / "base")
+    capsys.readouterr()
+    monkeypatch.chdir(run.parent)
+    relative = tmp_path / "adapt_relative.yaml"
+    relative.write_text(yaml.safe_dump({**adapt, "stages": [{**adapt["stages"][0], "start_from": f"{run.name}/base"}]}))
+    assert main([str(relative), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert "moved: PPO on PandaGraspCube, 300 steps: done, skipping" in capsys.readouterr().out
+    other = tmp_path / "adapt_other.yaml"
+    other.write_text(yaml.safe_dump({**adapt, "stages": [{**adapt["stages"][0], "start_from": f"{run.name}/base/final"}]}))
+    assert main([str(other), "--runs-dir", str(runs), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "differs from" in err and "start_from" in err

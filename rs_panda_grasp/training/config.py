@@ -264,8 +264,9 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg))
                 if problem:
                     fail(f"{where}.start_from", problem)
+                # resolved for loading; stage.yaml keeps the path as written, so that a shipped run
+                # (runs/recommended/base) means the same in any clone of the repository
                 start_path = start_path.resolve()
-                cfg["start_from"] = str(start_path)
             else:
                 start_path = Path(start)
         stages.append(Stage(i, cfg, start_stage, start_path))

@@ -11,7 +11,7 @@ env_options:
 algo: ppo
 timesteps: 500000
 seed: 0
-start_from: /work/main/runs/practical_anneal/base
+start_from: runs/practical_anneal/base
 vec_env: dummy
 n_envs: 16
 device: cpu

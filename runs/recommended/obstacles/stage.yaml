@@ -47,4 +47,4 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0}

@@ -12,7 +12,7 @@ env_options:
 algo: ppo
 timesteps: 120000
 seed: 0
-start_from: /tmp/rec_runs/recommended/base
+start_from: runs/recommended/base
 vec_env: dummy
 n_envs: 16
 device: cpu

@@ -11,7 +11,7 @@ env_options:
 algo: ppo
 timesteps: 240000
 seed: 1
-start_from: /work/main/runs/recommended/smoothing
+start_from: runs/recommended/smoothing
 vec_env: dummy
 n_envs: 16
 device: cpu
@@ -47,4 +47,4 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0}

@@ -12,7 +12,7 @@ env_options:
 algo: ppo
 timesteps: 120000
 seed: 0
-start_from: /work/main/runs/recommended/base
+start_from: runs/recommended/base
 vec_env: dummy
 n_envs: 16
 device: cpu
@@ -48,4 +48,4 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0}

@@ -11,7 +11,7 @@ env_options:
 algo: ppo
 timesteps: 150000
 seed: 0
-start_from: /work/train_tree/runs/recommended/base
+start_from: runs/recommended/base
 vec_env: dummy
 n_envs: 16
 device: cpu
