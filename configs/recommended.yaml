@@ -61,6 +61,10 @@ stages:
     # 15 fitting epochs a round (the default): 40 did not help. Cube on R / nominal cube with 2% noise,
     # 200 episodes (seeds 424242+), training seeds 0 and 1: 15 epochs 90% 92% / 95% 94%; 40 epochs
     # 88% 90% / 90% 94% (and 10 min more per seed); one probe at 30 epochs 94% / 96% (seed 0)
+    # teacher descend_funnel 4.0: on tall objects (the 6 cm cube) the hand holds its height while it is
+    # off the object's axis; the teacher (200 episodes) on the nominal cube with noise 194 -> 200, the
+    # cube on R 192 -> 198; the base trained with it, seeds 0 / 1: nominal cube with noise 99.5% / 98%
+    # (was 95% / 94%), cube on R 93% / 89.5% (was 90% / 92%); docs/measurements.md
     pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
