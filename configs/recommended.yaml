@@ -4,9 +4,12 @@
 #   python -m rs_panda_grasp.curriculum configs/recommended.yaml --seed 1 --stages base   (second seed)
 # Departures from the paper (configs/full.yaml stays the paper's), each with its reason:
 #   * env PandaGraspAnyObject: the object family (6 cm cube, 4 cm cube, cylinder, screwdriver) is drawn
-#     per episode, its position uniform in +-9 cm (the robust distribution R is +-8 cm), 2% joint noise:
+#     per episode, its position uniform in +-11 cm (the robust distribution R is +-8 cm), 2% joint noise:
 #     the shipped practical_anneal policy, trained on one fixed start, lifted 1/40 on R and 0/40 on the
-#     other objects (issue 8), i.e. it replayed one trajectory;
+#     other objects (issue 8), i.e. it replayed one trajectory. +-11 cm rather than +-9 cm so that R lies
+#     inside the training positions, not at their edge: the +-9 cm base's misses on the 6 cm cube sat at
+#     R's -x and -y edges, in starts the teacher lifts; 200 episodes from q0 (seeds 424242-424441),
+#     training seeds 0 / 1, 6 cm cube on R: +-9 cm 93% / 89.5%, +-11 cm 96.5% / 97% (docs/measurements.md);
 #   * pretrain (training/pretrain.py): the actor starts as a DAgger clone of the scripted grasp and the
 #     critic as a fit of its returns: with the paper's random start and the reverse curriculum, a probe on
 #     R lifted from q0 in ~3% of training episodes after 2.3M steps (FACTS.md); a 90-episode clone alone
@@ -42,7 +45,7 @@ defaults:
   env: PandaGraspAnyObject
   env_options:
     horizon: 600
-    object_xy_range: [0.09, 0.09]
+    object_xy_range: [0.11, 0.11]
     joint_noise: 0.02
     reward: {lift_height: 2.0}
   n_envs: 16

@@ -7,7 +7,7 @@ defaults:
   env: PandaGraspAnyObject
   env_options:
     horizon: 600
-    object_xy_range: [0.09, 0.09]
+    object_xy_range: [0.11, 0.11]
     joint_noise: 0.02
     reward: {lift_height: 2.0}
   n_envs: 16

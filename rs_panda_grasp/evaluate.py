@@ -224,6 +224,12 @@ def evaluate(
     return result
 
 
+def format_percent(rate: float) -> str:
+    """A rate as a percentage with one decimal where it has one (199/200 is 99.5%, not a rounded 100%)."""
+    text = f"{100 * rate:.1f}"
+    return text[:-2] if text.endswith(".0") else text
+
+
 def _success_line(result: dict) -> str:
     lo, hi = result["success_rate_ci95"]
     n, k = result["distinct_episodes"], result["distinct_successes"]
@@ -233,7 +239,7 @@ def _success_line(result: dict) -> str:
         outcome = "succeeds" if k else "fails"
         return (f"  success            1 distinct start ({result['episodes']} identical episodes): {outcome}; "
                 "no interval from one trial (randomise the env: object_xy_range, joint_noise)")
-    line = f"  success            {result['successes']}/{result['episodes']} = {100 * result['success_rate']:.0f}% "
+    line = f"  success            {result['successes']}/{result['episodes']} = {format_percent(result['success_rate'])}% "
     if n < result["episodes"]:
         line += f"(only {n} distinct episodes, {k} successful; 95% CI over them {100 * lo:.0f}-{100 * hi:.0f}%)"
     else:

@@ -23,6 +23,7 @@ from typing import Any
 
 import yaml
 
+from rs_panda_grasp.evaluate import format_percent
 from rs_panda_grasp.files import atomic_write_text
 from rs_panda_grasp.gym_env import split_options
 from rs_panda_grasp.report_figures import (
@@ -86,7 +87,7 @@ def _pct(result: dict | None) -> str:
             return f"{outcome} (1 episode)"
         return f"{outcome} (1 distinct start; {result['episodes']} identical episodes)"
     lo, hi = result["success_rate_ci95"]
-    text = f"{100 * result['success_rate']:.0f}% ({result['successes']}/{result['episodes']}; 95% CI {100 * lo:.0f}-{100 * hi:.0f})"
+    text = f"{format_percent(result['success_rate'])}% ({result['successes']}/{result['episodes']}; 95% CI {100 * lo:.0f}-{100 * hi:.0f})"
     if distinct < result["episodes"]:
         text += f", only {distinct} distinct"
     return text

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from rs_panda_grasp.evaluate import evaluate, main, summarise, wilson_interval
+from rs_panda_grasp.evaluate import evaluate, format_percent, main, summarise, wilson_interval
 
 
 def test_wilson_interval_bounds():
@@ -15,6 +15,14 @@ def test_wilson_interval_bounds():
     assert lo == 0.0 and 0.25 < hi < 0.35
     lo, hi = wilson_interval(5, 10)
     assert lo < 0.5 < hi
+
+
+def test_success_rates_keep_their_half_percent():
+    # 199/200 and 193/200 are 99.5% and 96.5%: rounded to whole percents they read as 100% and 96%
+    assert format_percent(199 / 200) == "99.5"
+    assert format_percent(193 / 200) == "96.5"
+    assert format_percent(1.0) == "100" and format_percent(0.0) == "0"
+    assert format_percent(28 / 30) == "93.3"
 
 
 def test_scripted_and_zero_policies_score_as_expected(tmp_path):

@@ -3,7 +3,7 @@ name: smoothing
 env: PandaGraspAnyObject
 env_options:
   horizon: 600
-  object_xy_range: [0.09, 0.09]
+  object_xy_range: [0.11, 0.11]
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
