@@ -8,7 +8,7 @@ defaults:
   env: PandaGraspAnyObject
   env_options:
     horizon: 600
-    object_xy_range: [0.09, 0.09]
+    object_xy_range: [0.11, 0.11]
     joint_noise: 0.02
   n_envs: 16
   policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}

@@ -2,7 +2,10 @@
 
 ``tests/data/trajectories.npz`` was recorded by ``tests/record_trajectories.py`` at commit 8f06d43,
 before the step path was optimised (issue 9). Same actions, same seeded start: every state,
-reward, qpos and qvel must agree to 1e-9, for every scene.
+reward, qpos and qvel must agree to 1e-9, for every scene. The two scenes holding the cylinder
+(PandaGraspCylinder, PandaGraspAnyObject) were re-recorded on 2026-12-15, when the cylinder's contact
+solref became MuJoCo's default (``tasks/cylinder.py``, a deliberate physics change: up to 0.4 mm
+in qpos over these 300 steps); the other five still date from before the optimisation.
 """
 
 from __future__ import annotations

@@ -8,6 +8,20 @@ from robosuite.models.objects import CylinderObject
 
 from rs_panda_grasp.tasks.base import PandaGraspEnv
 
+#: The cylinder's contact solref: MuJoCo's default (time constant 0.02 s, damping ratio 1), which every
+#: other object here has. robosuite's CylinderObject overrides it to (0.01, 0.5); with this model's
+#: elliptic cones and impratio 20 the table contact then gave way when a fingertip pressed the cylinder's
+#: side (18 mm into the table at zero normal force) and the cylinder tipped out of the closing grasp. The
+#: teacher lifted the cylinder at its nominal spot 92/100 that way, 100/100 with this (docs/measurements.md).
+CONTACT_SOLREF = (0.02, 1.0)
+
+
+def make_cylinder(name: str, radius: float, height: float) -> CylinderObject:
+    """The upright cylinder object (its own task and the any-object scene build the same one)."""
+    return CylinderObject(
+        name=name, size=[radius, height / 2], rgba=[0.2, 0.45, 0.85, 1.0], density=1000.0, solref=list(CONTACT_SOLREF)
+    )
+
 
 class PandaGraspCylinder(PandaGraspEnv):
     """Grasp and lift an upright cylinder, radius 3 cm and height 3 cm, standing at the nominal spot."""
@@ -17,9 +31,7 @@ class PandaGraspCylinder(PandaGraspEnv):
     height = 0.03
 
     def _make_object(self) -> CylinderObject:
-        return CylinderObject(
-            name="object", size=[self.radius, self.height / 2], rgba=[0.2, 0.45, 0.85, 1.0], density=1000.0
-        )
+        return make_cylinder("object", self.radius, self.height)
 
     def _load_model(self) -> None:
         super()._load_model()

@@ -13,11 +13,11 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
-from robosuite.models.objects import BoxObject, CylinderObject, MujocoObject
+from robosuite.models.objects import BoxObject, MujocoObject
 
 from rs_panda_grasp.tasks.base import PandaGraspEnv
 from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
-from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
+from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder, make_cylinder
 from rs_panda_grasp.tasks.screwdriver import ScrewdriverObject
 
 #: The object families, in the order of the paper's Table 1.
@@ -35,8 +35,7 @@ def _make_family(family: str) -> MujocoObject:
         half = (PandaGraspCube.cube_size if family == "cube" else PandaGraspSmallCube.cube_size) / 2
         return BoxObject(name=family, size=[half, half, half], rgba=[0.85, 0.2, 0.2, 1.0], density=1000.0)
     if family == "cylinder":
-        r, h = PandaGraspCylinder.radius, PandaGraspCylinder.height
-        return CylinderObject(name=family, size=[r, h / 2], rgba=[0.2, 0.45, 0.85, 1.0], density=1000.0)
+        return make_cylinder(family, PandaGraspCylinder.radius, PandaGraspCylinder.height)
     return ScrewdriverObject(family)
 
 

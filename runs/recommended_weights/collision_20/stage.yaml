@@ -28,7 +28,7 @@ ppo: {learning_rate: 0.0001, rollout_steps: 19200, n_steps: null, batch_size: 24
   normalize_advantage: true, ent_coef: 0.0, vf_coef: 0.5, max_grad_norm: 0.5, target_kl: 0.02}
 sac: {learning_rate: 0.0003, buffer_size: 100000, learning_starts: 10000, batch_size: 512,
   tau: 0.005, gamma: 0.99, train_freq: 1, gradient_steps: -1, ent_coef: auto, target_entropy: -8.0,
-  target_update_interval: 1}
+  target_update_interval: 1, backend: sb3}
 policy:
   pi: [256, 256]
   vf: [256, 256]

@@ -3,7 +3,7 @@ name: smoothness_2
 env: PandaGraspAnyObject
 env_options:
   horizon: 600
-  object_xy_range: [0.09, 0.09]
+  object_xy_range: [0.11, 0.11]
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
@@ -28,7 +28,7 @@ ppo: {learning_rate: 0.0001, rollout_steps: 19200, n_steps: null, batch_size: 24
   normalize_advantage: true, ent_coef: 0.0, vf_coef: 0.5, max_grad_norm: 0.5, target_kl: 0.02}
 sac: {learning_rate: 0.0003, buffer_size: 100000, learning_starts: 10000, batch_size: 512,
   tau: 0.005, gamma: 0.99, train_freq: 1, gradient_steps: -1, ent_coef: auto, target_entropy: -8.0,
-  target_update_interval: 1}
+  target_update_interval: 1, backend: sb3}
 policy:
   pi: [256, 256]
   vf: [256, 256]
