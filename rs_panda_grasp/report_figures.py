@@ -68,7 +68,9 @@ def chained_curves(run: Any) -> dict[str, list[dict[str, float]]]:
         cs, cw, _, _ = curve_columns(rows)
         for r in rows:
             r["_offset_steps"], r["_offset_wall"] = steps_offset, wall_offset
-        out[f"{run.name}/{stage.name} ({stage.algo})"] = rows
+        # a stage still training (no DONE) is drawn as far as it got, and labelled so
+        unfinished = "" if stage.final else ", unfinished"
+        out[f"{run.name}/{stage.name} ({stage.algo}{unfinished})"] = rows
         if rows and cs:
             steps_offset += max(r[cs] for r in rows)
         if rows and cw:

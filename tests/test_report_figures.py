@@ -1,0 +1,44 @@
+"""The report's learning curves: stages laid end to end, a stage still training drawn and labelled as such."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import yaml
+
+from rs_panda_grasp.report_figures import chained_curves, plot_curves
+from rs_panda_grasp.report_runs import load_run
+
+
+def _stage(run: Path, name: str, index: int, rows: list[tuple[int, float, float]], done: bool) -> None:
+    stage = run / name
+    (stage / "final").mkdir(parents=True)
+    (stage / "stage.yaml").write_text(yaml.safe_dump({"index": index, "name": name, "algo": "sac" if "sac" in run.name else "ppo"}))
+    with (stage / "progress.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["timesteps", "wall_seconds", "mean_return", "success_rate"])
+        w.writerows(rows)
+    if done:
+        (stage / "final" / "model.zip").write_bytes(b"x")
+        (stage / "DONE").write_text("")
+
+
+def test_stages_chain_in_steps_and_wall_clock_and_unfinished_ones_say_so(tmp_path):
+    run = tmp_path / "recommended"
+    _stage(run, "base", 0, [(100, 10.0, 1.0, 0.0), (300, 30.0, 2.0, 0.5)], done=True)
+    _stage(run, "redundancy", 1, [(50, 5.0, 3.0, 1.0)], done=True)
+    sac = tmp_path / "sac_base_sbx"
+    _stage(sac, "base", 0, [(2400, 100.0, 25.0, 0.0)], done=False)
+
+    curves = chained_curves(load_run(run))
+    assert list(curves) == ["recommended/base (ppo)", "recommended/redundancy (ppo)"]
+    (second,) = curves["recommended/redundancy (ppo)"]
+    # the second stage starts where the first one ended: 300 steps and 30 s in
+    assert second["_offset_steps"] == 300 and second["_offset_wall"] == 30.0
+
+    sac_curves = chained_curves(load_run(sac))
+    assert list(sac_curves) == ["sac_base_sbx/base (sac, unfinished)"]
+    assert plot_curves({**curves, **sac_curves}, tmp_path / "steps.png", "steps")
+    assert (tmp_path / "steps.png").stat().st_size > 0
+    assert not plot_curves({}, tmp_path / "empty.png", "steps")
