@@ -9,7 +9,8 @@
 #     other objects (issue 8), i.e. it replayed one trajectory. +-11 cm rather than +-9 cm so that R lies
 #     inside the training positions, not at their edge: the +-9 cm base's misses on the 6 cm cube sat at
 #     R's -x and -y edges, in starts the teacher lifts; 200 episodes from q0 (seeds 424242-424441),
-#     training seeds 0 / 1, 6 cm cube on R: +-9 cm 93% / 89.5%, +-11 cm 96.5% / 97% (docs/measurements.md);
+#     training seeds 0 / 1, 6 cm cube on R: +-9 cm 93% / 89.5%, +-11 cm 96.5% / 97% (a replicate of the
+#     +-11 cm runs, after the cylinder's contact fix: 92.5% / 94%; docs/measurements.md);
 #   * pretrain (training/pretrain.py): the actor starts as a DAgger clone of the scripted grasp and the
 #     critic as a fit of its returns: with the paper's random start and the reverse curriculum, a probe on
 #     R lifted from q0 in ~3% of training episodes after 2.3M steps (FACTS.md); a 90-episode clone alone
