@@ -59,3 +59,18 @@ def test_descent_funnel_leaves_short_objects_alone():
     _, straight = _teacher_episode("PandaGraspCylinder", options, 424243)
     _, funnel = _teacher_episode("PandaGraspCylinder", options, 424243, descend_funnel=4.0)
     np.testing.assert_array_equal(straight, funnel)
+
+
+def test_cylinder_stays_on_the_table_when_a_fingertip_presses_it():
+    # Seed 424251 at the nominal spot: the first fingertip to touch the cylinder pressed it into the table
+    # under robosuite's cylinder solref (0.01, 0.5): 18 mm deep at ~0 N, and it tipped out of the grasp.
+    # With MuJoCo's default solref (tasks/cylinder.py) the same teacher episode lifts it.
+    from rs_panda_grasp.tasks.cylinder import CONTACT_SOLREF
+
+    env = make_task("PandaGraspCylinder", {})
+    m = env.sim.model._model
+    solrefs = {tuple(np.round(m.geom_solref[g], 6)) for g in range(m.ngeom) if env._is_object[g] and m.geom_contype[g]}
+    env.close()
+    assert solrefs == {CONTACT_SOLREF}
+    lifted, _ = _teacher_episode("PandaGraspCylinder", {"object_xy_range": [0.01, 0.01]}, 424251, descend_funnel=4.0)
+    assert lifted
