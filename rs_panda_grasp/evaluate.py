@@ -272,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
-    parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / random / zero / limit_exit")
+    parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / teacher[:key=value,...] / random / zero / limit_exit")
     add_rollout_arguments(parser, episodes=100, seed=0)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")

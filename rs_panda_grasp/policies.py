@@ -18,8 +18,11 @@ from rs_panda_grasp.scripted import ScriptedGrasp
 from rs_panda_grasp.tasks.base import PandaGraspEnv
 from rs_panda_grasp.tasks.state import ACTION_DIM, ARM_DOF, STATE_DIM
 
-BUILTIN = ("scripted", "random", "zero", "limit_exit")
-__all__ = ["BUILTIN", "CheckpointPolicy", "LimitExitPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "ZeroPolicy", "load"]
+BUILTIN = ("scripted", "teacher", "random", "zero", "limit_exit")
+__all__ = [
+    "BUILTIN", "CheckpointPolicy", "LimitExitPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "TeacherPolicy", "ZeroPolicy",
+    "load", "parse_teacher_spec",
+]
 
 
 class ScriptedPolicy:
@@ -35,6 +38,46 @@ class ScriptedPolicy:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         return self.script(obs)
+
+
+class TeacherPolicy:
+    """The script as pretraining's DAgger teacher runs it: stateless, holding q0's hand rotation.
+
+    ``options`` are further ScriptedGrasp fields, as in a config's ``pretrain.teacher``
+    (``teacher:limit_push=2.0,descend_funnel=4.0`` on the command line).
+    """
+
+    def __init__(self, **options: Any) -> None:
+        self.options = options
+        self.name = "teacher" + "".join(f" {k}={v}" for k, v in options.items())
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        from rs_panda_grasp.scripted import nominal_hand_rotation
+
+        self.script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env), **self.options)
+        self.script.reset(env)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.script(obs)
+
+
+def parse_teacher_spec(spec: str) -> dict[str, Any]:
+    """``teacher`` or ``teacher:key=value,...`` -> ScriptedGrasp options, checked as a config's ``pretrain.teacher``."""
+    import yaml
+
+    from rs_panda_grasp.training.checks import teacher as teacher_problem
+
+    _, _, rest = spec.partition(":")
+    options: dict[str, Any] = {}
+    for item in filter(None, (part.strip() for part in rest.split(","))):
+        key, eq, value = item.partition("=")
+        if not eq:
+            raise ValueError(f"{spec!r}: teacher option {item!r} must look like key=value")
+        options[key.strip()] = yaml.safe_load(value)
+    problem = teacher_problem(options)
+    if problem is not None:
+        raise ValueError(f"{spec!r}: expected {problem}")
+    return options
 
 
 class RandomPolicy:
@@ -136,10 +179,12 @@ class CheckpointPolicy:
 
 
 def load(spec: str) -> Policy:
-    """``scripted``, ``random``, ``zero``, ``limit_exit``, a checkpoint path (stage dir, final/, step_N/ or model.zip)
+    """``scripted``, ``teacher[:key=value,...]``, ``random``, ``zero``, ``limit_exit``, a checkpoint path (stage dir, final/, step_N/ or model.zip)
     or an exported policy (``.onnx`` or ``.pt`` from :mod:`rs_panda_grasp.export`)."""
     if spec == "scripted":
         return ScriptedPolicy()
+    if spec == "teacher" or spec.startswith("teacher:"):
+        return TeacherPolicy(**parse_teacher_spec(spec))
     if spec == "random":
         return RandomPolicy()
     if spec == "zero":

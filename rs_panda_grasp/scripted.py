@@ -11,6 +11,7 @@ object carried by the conveyor instead of trailing behind it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -80,6 +81,14 @@ class ScriptedGrasp:
     #: finger (1 cm of clearance a side); on the 3 cm cylinder and the lying screwdriver the funnel made
     #: the fingers start closing above the object (cylinder on R: 197 -> 180 of 200 lifts).
     funnel_min_object_height: float = 0.05
+    #: Smoother motion (docs/measurements.md, "What limits smoothing"). Braking: the hand's speed
+    #: towards a target is capped at sqrt(2 a d) at distance d, so it arrives at a constant deceleration
+    #: of this many m/s^2 instead of the P law's exponential approach (0: off).
+    brake_deceleration: float = 0.0
+    #: Joint acceleration bound, rad/s^2 (0: off): each joint's reference stays within bound / k_v of
+    #: its measured velocity, so the velocity law's acceleration k_v (ref - qdot) is at most the bound
+    #: on every joint alike (a bound on ref - qdot alone would starve the wrist, k_v 0.5 and 0.1).
+    joint_acceleration_limit: float = 0.0
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -91,6 +100,12 @@ class ScriptedGrasp:
         self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
         self._jacp = np.zeros((3, env._mj_model.nv))
         self._jacr = np.zeros((3, env._mj_model.nv))
+
+    def speed_cap(self, distance: float) -> float:
+        """The hand's top speed (m/s) at ``distance`` (m) from its target: max_speed, braking near it."""
+        if self.brake_deceleration > 0.0:
+            return min(self.max_speed, math.sqrt(2.0 * self.brake_deceleration * distance))
+        return self.max_speed
 
     def _object_height_m(self) -> float:
         """The object's height at rest: twice its centre's height above what it stands on."""
@@ -193,11 +208,17 @@ class ScriptedGrasp:
             target = np.array([grip[0], grip[1], max(z, grip[2]) if self.stage == "lift" else grip[2]])
         v = self.gain * (target - grip)
         speed = np.linalg.norm(v)
-        if speed > self.max_speed:
-            v *= self.max_speed / speed
+        cap = self.speed_cap(float(np.linalg.norm(target - grip)))
+        if speed > cap:
+            v *= cap / speed
         v += feed_forward
         qdot = self._joint_velocity(v)
-        arm = np.clip(qdot / env._law.max_joint_velocity, -1.0, 1.0)
+        vmax = env._law.max_joint_velocity
+        arm = np.clip(qdot / vmax, -1.0, 1.0)
+        if self.joint_acceleration_limit > 0.0:
+            measured = d.qvel[env._arm_dof]
+            bound = self.joint_acceleration_limit / env._law.kv
+            arm = np.clip((measured + np.clip(arm * vmax - measured, -bound, bound)) / vmax, -1.0, 1.0)
         return np.concatenate([arm, [gripper]])
 
 

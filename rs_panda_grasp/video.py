@@ -149,7 +149,7 @@ def view(env_name: str, policy: Policy, env_options: dict | None, episodes: int,
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.video", description="Offscreen video of a policy.")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("checkpoint", help="checkpoint path, or scripted / random / zero / limit_exit")
+    parser.add_argument("checkpoint", help="checkpoint path, or scripted / teacher[:key=value,...] / random / zero / limit_exit")
     parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
     parser.add_argument("-o", "--output", default="runs/videos/policy.mp4", help=".mp4 or .gif")

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from rs_panda_grasp.evaluate import evaluate, format_percent, main, summarise, wilson_interval
+from rs_panda_grasp.gym_env import make_task
+from rs_panda_grasp.scripted import nominal_hand_rotation
 
 
 def test_wilson_interval_bounds():
@@ -121,3 +123,36 @@ def test_limit_exit_leaves_the_band_the_noise_put_the_elbow_in(make_env):
     assert 0.0 < leave["near_limit_fraction"] < 0.75
     nominal = make_env("PandaGraspCube", joint_noise=0.0, horizon=40)
     assert run_episode(nominal, LimitExitPolicy(), 0)["near_limit_fraction"] == 0.0
+
+
+def test_teacher_spec_runs_the_pretraining_teacher_with_its_options():
+    from rs_panda_grasp.policies import TeacherPolicy, load
+
+    policy = load("teacher:limit_push=2.0, descend_funnel=4.0,lift_to=0.13")
+    assert isinstance(policy, TeacherPolicy)
+    assert policy.options == {"limit_push": 2.0, "descend_funnel": 4.0, "lift_to": 0.13}
+    env = make_task("PandaGraspCube", {"joint_noise": 0.02})
+    env.reset()
+    policy.reset(env)
+    script = policy.script
+    assert script.stateless and script.lift_to == 0.13 and script.limit_push == 2.0
+    np.testing.assert_allclose(script.hold_rot, nominal_hand_rotation(env))  # q0's, not the noisy start's
+    env.close()
+    result = evaluate("teacher:lift_to=0.13", "PandaGraspCube", {"horizon": 450}, episodes=1, seed=0, workers=1)
+    assert result["success_rate"] == 1.0
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("teacher:speed=1", "unknown 'speed'"),
+        ("teacher:limit_push=fast", "a number for teacher.limit_push"),
+        ("teacher:limit_push", "must look like key=value"),
+        ("teacher:stateless=false", "unknown 'stateless'"),  # the teacher is stateless by definition
+    ],
+)
+def test_bad_teacher_spec_names_the_option(spec, message):
+    from rs_panda_grasp.policies import load
+
+    with pytest.raises(ValueError, match=message):
+        load(spec)

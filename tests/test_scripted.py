@@ -74,3 +74,59 @@ def test_cylinder_stays_on_the_table_when_a_fingertip_presses_it():
     assert solrefs == {CONTACT_SOLREF}
     lifted, _ = _teacher_episode("PandaGraspCylinder", {"object_xy_range": [0.01, 0.01]}, 424251, descend_funnel=4.0)
     assert lifted
+
+
+def test_joint_acceleration_bound_holds_every_commanded_acceleration():
+    # the velocity law accelerates joint i at k_v,i (ref_i - qdot_i): the bound caps that product on
+    # every joint, the wrist's small gains included, and the motion it leaves is measurably gentler
+    from rs_panda_grasp.controllers.joint_velocity import PAPER_KV
+
+    env = make_task("PandaGraspCube", {"joint_noise": 0.02, "horizon": 150})
+    env.reset()
+    bound = 2.0
+    script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True, joint_acceleration_limit=bound)
+    worst, qacc = [], {}
+    vmax = env._law.max_joint_velocity
+
+    class Checked:
+        def reset(self, task) -> None:
+            script.reset(task)
+
+        def __call__(self, obs: np.ndarray) -> np.ndarray:
+            action = script(obs)
+            qdot = task_qvel()
+            worst.append(float(np.max(np.array(PAPER_KV) * np.abs(action[:7] * vmax - qdot))))
+            return action
+
+    def task_qvel() -> np.ndarray:
+        return env._mj_data.qvel[env._arm_dof].copy()
+
+    for limit, policy in ((bound, Checked()), (0.0, None)):
+        script.joint_acceleration_limit = limit
+        sums = []
+        rollout.run_episode(env, policy or _Plain(script), 424242, on_step=lambda step: sums.append(np.max(np.abs(env._mj_data.qacc[env._arm_dof]))))
+        qacc[limit] = float(np.max(sums))
+    env.close()
+    assert max(worst) <= bound + 1e-9 and max(worst) > 0.9 * bound  # the bound binds, and holds
+    assert qacc[bound] < 1.05 * bound < 0.5 * qacc[0.0], qacc  # the joints' measured peak acceleration
+
+
+class _Plain:
+    def __init__(self, script: ScriptedGrasp) -> None:
+        self.script = script
+
+    def reset(self, task) -> None:
+        self.script.reset(task)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.script(obs)
+
+
+def test_braking_caps_the_hands_speed_at_constant_deceleration(cube_env):
+    # far from the target the cap is max_speed; within v^2 / 2a of it, sqrt(2 a d): the hand arrives
+    # at a deceleration of a instead of the P law's exponential approach, and still grasps and lifts
+    script = ScriptedGrasp(brake_deceleration=1.0)
+    assert script.speed_cap(1.0) == script.max_speed
+    assert np.isclose(script.speed_cap(0.02), np.sqrt(2 * 1.0 * 0.02))
+    assert ScriptedGrasp().speed_cap(0.02) == ScriptedGrasp().max_speed
+    assert run_scripted_episode(cube_env, script)["success"]
