@@ -74,13 +74,29 @@ stages:
     normalize: {update: false}
   - name: redundancy
     start_from: base
-    timesteps: 300000
+    # DAgger first, as the obstacle stage (warm start: the policy acts, the teacher labels), with a teacher
+    # that lifts to 0.12 m above rest instead of 0.18 (success is 0.1 m): the long lift straightened the
+    # elbow into its band. The teacher, any object on R, 100 episodes (docs/measurements.md): band 4.1% ->
+    # 2.9% (floor 2.5%), 100/100. PPO alone from the base moved the band 4.4% -> 4.2% (307k steps).
+    # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
+    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}}
+    timesteps: 240000
     env_options: {reward: {joint_limits: 1.0}}
     ppo: {gae_lambda: 0.99}        # fine-tuning stages: see the header
     normalize: {update: false}
   - name: smoothing
     start_from: redundancy
-    timesteps: 300000
+    # DAgger from the smoothest teacher that still lifts (docs/measurements.md, "The smoothness-speed
+    # frontier"): braking at 2 m/s^2 onto each target, joint accelerations within 6 rad/s^2, 0.25 m/s,
+    # a 5 cm approach height and a 0.13 m lift; any object on R, 100 episodes: 99/100, mean |qddot|
+    # 0.679 -> 0.444, torque smoothness 0.136 -> 0.087. PPO alone from the clone moved |qddot| 0.682 ->
+    # 0.669. The obstacle stage learns from the same teacher, so that it keeps what this stage gained.
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      teacher: &smooth_teacher
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+    timesteps: 240000
     env_options: {reward: {joint_limits: 1.0, smoothness: 0.5}}
     ppo: {gae_lambda: 0.99}
     normalize: {update: false}
@@ -89,9 +105,10 @@ stages:
     env: PandaGraspObstacles
     # DAgger on the obstacle scene first (training/pretrain.py, warm start: the policy acts, the teacher
     # labels): PPO alone from the previous base left 5/100 episodes with a collision (target 0 in 200);
-    # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+).
+    # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+),
+    # the smoothing stage's teacher too (40/40, none, mean |qddot| 0.439).
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
-    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
+    pretrain: {rounds: 4, episodes_per_round: 100, teacher: *smooth_teacher}
     timesteps: 240000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
     ppo: {gae_lambda: 0.99}

@@ -27,7 +27,7 @@ stages:
   pretrain:
     rounds: 4
     episodes_per_round: 100
-    teacher: {limit_push: 2.0, descend_funnel: 4.0}
+    teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
   timesteps: 240000
   env_options:
     object_xy_range: [0.0, 0.0]

@@ -9,7 +9,7 @@ env_options:
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
     lift_height: 2.0, joint_limits: 1.0}
 algo: ppo
-timesteps: 300000
+timesteps: 240000
 seed: 0
 start_from: base
 vec_env: dummy
@@ -40,11 +40,11 @@ policy:
   ortho_init: true
 normalize: {obs: true, reward: false, clip_obs: 10.0, clip_reward: 10.0, update: false}
 pretrain:
-  rounds: 0
+  rounds: 4
   episodes_per_round: 100
   epochs: 15
   batch_size: 2048
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}

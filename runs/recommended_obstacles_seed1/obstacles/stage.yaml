@@ -47,4 +47,5 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0, descend_funnel: 4.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05,
+    max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
