@@ -9,14 +9,14 @@ env_options:
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
     lift_height: 2.0, joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
 algo: ppo
-timesteps: 1200000
+timesteps: 1785600
 seed: 0
 start_from: null
 vec_env: dummy
 n_envs: 16
 device: cpu
 torch_threads: 1
-checkpoint_every: 100000
+checkpoint_every: 300000
 log_every: 1800
 eval_episodes: 30
 scripted_start_final: null
@@ -47,4 +47,5 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0, descend_funnel: 4.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05,
+    max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
