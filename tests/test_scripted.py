@@ -84,42 +84,30 @@ def test_joint_acceleration_bound_holds_every_commanded_acceleration():
     env = make_task("PandaGraspCube", {"joint_noise": 0.02, "horizon": 150})
     env.reset()
     bound = 2.0
-    script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True, joint_acceleration_limit=bound)
-    worst, qacc = [], {}
-    vmax = env._law.max_joint_velocity
+    script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True)
+    vmax, arm = env._law.max_joint_velocity, env._arm_dof
+    commanded: list[float] = []  # max_i k_v,i |ref_i - qdot_i| of each action
+    measured: dict[float, float] = {}  # the joints' peak |qacc| over the episode
 
-    class Checked:
+    class Recorded:
         def reset(self, task) -> None:
             script.reset(task)
 
         def __call__(self, obs: np.ndarray) -> np.ndarray:
             action = script(obs)
-            qdot = task_qvel()
-            worst.append(float(np.max(np.array(PAPER_KV) * np.abs(action[:7] * vmax - qdot))))
+            commanded.append(float(np.max(np.array(PAPER_KV) * np.abs(action[:7] * vmax - env._mj_data.qvel[arm]))))
             return action
 
-    def task_qvel() -> np.ndarray:
-        return env._mj_data.qvel[env._arm_dof].copy()
-
-    for limit, policy in ((bound, Checked()), (0.0, None)):
+    for limit in (bound, 0.0):
         script.joint_acceleration_limit = limit
-        sums = []
-        rollout.run_episode(env, policy or _Plain(script), 424242, on_step=lambda step: sums.append(np.max(np.abs(env._mj_data.qacc[env._arm_dof]))))
-        qacc[limit] = float(np.max(sums))
+        peaks: list[float] = []
+        if limit == 0.0:
+            bounded_commands = list(commanded)
+        rollout.run_episode(env, Recorded(), 424242, on_step=lambda step: peaks.append(float(np.max(np.abs(env._mj_data.qacc[arm])))))
+        measured[limit] = max(peaks)
     env.close()
-    assert max(worst) <= bound + 1e-9 and max(worst) > 0.9 * bound  # the bound binds, and holds
-    assert qacc[bound] < 1.05 * bound < 0.5 * qacc[0.0], qacc  # the joints' measured peak acceleration
-
-
-class _Plain:
-    def __init__(self, script: ScriptedGrasp) -> None:
-        self.script = script
-
-    def reset(self, task) -> None:
-        self.script.reset(task)
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.script(obs)
+    assert max(bounded_commands) <= bound + 1e-9 and max(bounded_commands) > 0.9 * bound  # the bound binds, and holds
+    assert measured[bound] < 1.05 * bound < 0.5 * measured[0.0], measured
 
 
 def test_braking_caps_the_hands_speed_at_constant_deceleration(cube_env):
