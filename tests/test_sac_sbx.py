@@ -113,6 +113,28 @@ def test_sbx_resume_restores_weights_optimizers_and_buffer_then_finishes(run, tm
     assert (stage_dir / "DONE").is_file() and (copy / "tuned" / "DONE").is_file()
 
 
+def test_sbx_resume_without_buffer_refills_it_before_updating(run, tmp_path):
+    from rs_panda_grasp.config import load_config
+    from rs_panda_grasp.train import make_vec_env, resolve_checkpoint, resume_model
+
+    cfg, runs = run
+    shutil.copytree(runs / "base", tmp_path / "base")
+    latest = tmp_path / "base" / "checkpoints" / "step_200"
+    (latest / "replay_buffer.pkl").unlink()  # as shipped: weights without the buffer
+    stage = load_config(cfg).stages[0]
+    venv = make_vec_env(stage)
+    try:
+        with pytest.warns(UserWarning, match="refilling the buffer with 100 steps"):
+            resumed, _ = resume_model(stage, venv, resolve_checkpoint(latest))
+        assert resumed.replay_buffer.pos == 0 and resumed.learning_starts == 300
+        updates = resumed._n_updates
+        resumed.learn(total_timesteps=60, reset_num_timesteps=False)
+        assert resumed._n_updates == updates  # 60 of the 100 refill steps: still collecting
+        assert resumed.replay_buffer.pos * resumed.n_envs == 60  # one row per step of all envs
+    finally:
+        venv.close()
+
+
 def test_sbx_warm_start_carries_learned_state_not_hyperparameters(run):
     from rs_panda_grasp.config import load_config
     from rs_panda_grasp.train import build_model, make_vec_env, resolve_checkpoint

@@ -90,4 +90,18 @@ def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgo
     buffer = ckpt.directory / "replay_buffer.pkl"
     if stage.algo == "sac" and buffer.is_file():
         model.load_replay_buffer(str(buffer))
+    elif stage.algo == "sac":
+        refill_before_updating(model, stage.algo_params["learning_starts"])
     return model, vecnorm
+
+
+def refill_before_updating(model: BaseAlgorithm, steps: int) -> None:
+    """A checkpoint shipped without its (large) replay buffer resumes with an empty one: collect
+    ``learning_starts`` fresh steps before the next update, as the run did at its start, instead of
+    drawing 512-sample batches from the first few transitions."""
+    warnings.warn(
+        f"no replay_buffer.pkl beside the checkpoint at step {model.num_timesteps}: "
+        f"refilling the buffer with {steps} steps before updating again",
+        stacklevel=2,
+    )
+    model.learning_starts = model.num_timesteps + steps
