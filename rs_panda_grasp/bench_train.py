@@ -1,7 +1,7 @@
 """Training throughput of SB3 PPO and SAC on this machine, beside the env-only rate (a benchmark, not a test).
 
     python -m rs_panda_grasp.bench_train [--ppo-envs 8 16] [--sac-envs 4] [--subproc-envs 2 4]
-                                         [--rollouts 4] [--sac-steps 3000] [--sac-options sb3 sbx ...]
+                                         [--rollouts 4] [--sac-steps 3000] [--sac-options sb3 sbx ...] [--ppo-sbx]
                                          [--profile] [--json out.json]
 
 Rows, all measured in this one run, on the default stage config (Table 4 hyperparameters):
@@ -10,6 +10,7 @@ Rows, all measured in this one run, on the default stage config (Table 4 hyperpa
 * PPO training steps/s (DummyVecEnv, and SubprocVecEnv when asked), after one warm-up rollout;
 * PPO's update alone (``model.train()`` on one rollout), and the ceiling it puts on PPO's rate;
 * PPO with the clipped Gaussian instead of the tanh-squashed one (same n_envs as the first row);
+* with ``--ppo-sbx``, SBX's PPO (JAX) at the same settings and its update alone (measured here only);
 * SAC training steps/s after its replay buffer holds ``learning_starts`` steps, one row per
   implementation (``--sac-options``): ``sb3`` (stable-baselines3's SAC, as ``sac.backend: sb3``
   trains), ``sb3-fused`` (the same with fused Adam steps and one foreach call for the target
@@ -179,6 +180,38 @@ def sac_rows(option: str, n_envs: int, steps: int) -> tuple[str, tuple[float, fl
 SAC_OPTIONS = ("sb3", "sb3-fused", "sb3-compile", "sbx")
 
 
+def sbx_ppo_rates(n_envs: int, measured: int) -> tuple[tuple[float, float], float] | str:
+    """SBX's PPO at the default stage's Table 4 settings and networks (its own diagonal Gaussian: SBX has
+    no tanh-squashed PPO policy): (training rates, seconds of one update alone), or why it could not run.
+
+    Measured here only, to see whether a jitted update is the lever for PPO's share of env only;
+    training uses SB3's PPO.
+    """
+    from rs_panda_grasp.training.sac_sbx import SBXMissing, import_sbx
+
+    try:
+        sbx = import_sbx()
+    except SBXMissing:
+        return "not installed (pip install -e '.[sbx]')"
+    stage = make_stage({"n_envs": n_envs})
+    p, pol = stage.algo_params, stage.section("policy")
+    venv = make_vec_env(stage)
+    kwargs = {k: p[k] for k in ("learning_rate", "batch_size", "n_epochs", "gamma", "gae_lambda", "clip_range",
+                                "normalize_advantage", "ent_coef", "vf_coef", "max_grad_norm")}
+    model = sbx.PPO("MlpPolicy", venv, n_steps=stage.n_steps(), seed=0, verbose=0,
+                    policy_kwargs={"net_arch": {"pi": list(pol.pi), "vf": list(pol.vf)}}, **kwargs)
+    model.learn(stage.n_steps() * n_envs)  # one rollout and update: JAX compiles, the buffer is full
+    update = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        model.train()
+        update = min(update, time.perf_counter() - t0)
+    with Timer() as timer:
+        model.learn(measured, reset_num_timesteps=False)
+    venv.close()
+    return timer.rates(measured), update
+
+
 def profile_ppo(n_envs: int, steps: int) -> None:
     """cProfile a short PPO run; print cumulative time of the main components and the top functions."""
     stage = make_stage({"n_envs": n_envs})
@@ -229,6 +262,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sac-steps", type=int, default=2000, help="timed SAC steps")
     parser.add_argument("--sac-options", nargs="*", default=list(SAC_OPTIONS), choices=SAC_OPTIONS,
                         help="SAC implementations to measure (default: all)")
+    parser.add_argument("--ppo-sbx", action="store_true", help="also measure SBX's PPO (JAX; the sbx extra)")
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
     parser.add_argument("--profile", action="store_true")
     parser.add_argument("--json", help="also write the rows here")
@@ -267,6 +301,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.ppo_envs and not args.no_clip_row:
         n = args.ppo_envs[0]
         report(f"PPO training, DummyVecEnv x{n}, clipped Gaussian", training_rate({"n_envs": n, "policy": {"squash": False}}, 1800, measured))
+    if args.ppo_envs and args.ppo_sbx:
+        n = args.ppo_envs[0]
+        label = f"PPO training (SBX, Gaussian), DummyVecEnv x{n}"
+        measured_sbx = sbx_ppo_rates(n, measured)
+        if isinstance(measured_sbx, str):
+            report(label, measured_sbx)
+        else:
+            report(label, measured_sbx[0])
+            rows[-1]["update_seconds"] = round(measured_sbx[1], 4)
+            print(f"  SBX PPO update alone: {measured_sbx[1]:.3f} s per rollout", flush=True)
     for n in args.subproc_envs:
         report(f"PPO training, SubprocVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n, "vec_env": "subproc"}, 1800, measured))
     for n in args.sac_envs:

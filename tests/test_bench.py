@@ -8,7 +8,7 @@ from rs_panda_grasp import bench, bench_train
 def test_bench_train_rows_and_the_ppo_update_ceiling(tmp_path):
     out = tmp_path / "rows.json"
     assert bench_train.main(["--env-steps", "300", "--ppo-envs", "2", "--rollouts", "1", "--sac-envs", "--no-clip-row",
-                             "--json", str(out)]) == 0
+                             "--ppo-sbx", "--json", str(out)]) == 0
     rows = json.loads(out.read_text())
     names = [r["row"] for r in rows]
     assert names[0].startswith("env only") and rows[0]["of_env_only"] == 1.0
@@ -17,6 +17,8 @@ def test_bench_train_rows_and_the_ppo_update_ceiling(tmp_path):
     assert 0.0 < ppo["of_env_only"] < 1.5 and ppo["steps_per_s"] > 0
     update = next(r for r in rows if r["row"].startswith("PPO update alone"))
     assert update["update_seconds"] > 0.0 and 0.0 < update["ceiling_of_env_only"] < 1.0
+    sbx_row = next(r for r in rows if r["row"].startswith("PPO training (SBX"))
+    assert sbx_row.get("error") or (sbx_row["steps_per_s"] > 0 and sbx_row["update_seconds"] > 0.0)
 
 
 def test_bench_gym_path_row_beside_its_own_bound():
