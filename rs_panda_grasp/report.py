@@ -8,7 +8,8 @@ base stage starts from scratch with the baseline reward; the redundancy, smoothi
 obstacle stages are the first to weight ``joint_limits``, ``smoothness`` and train on
 ``PandaGraspObstacles``. Sibling runs under ``--runs-root`` (default: RUN_DIR's parent) whose
 names contain ``offset10``, ``offset20``, ``moving``, ``one_shot`` and ``sac`` feed Table 3,
-the one-shot comparison and the PPO/SAC overlays. Anything missing is listed as missing:
+the one-shot comparison and the PPO/SAC overlays (with the PPO run that learned the SAC run's task,
+``report_algorithms``). Anything missing is listed as missing:
 no number is ever filled in.
 """
 
@@ -23,7 +24,6 @@ from typing import Any
 
 import yaml
 
-from rs_panda_grasp.evaluate import format_percent
 from rs_panda_grasp.files import atomic_write_text
 from rs_panda_grasp.gym_env import split_options
 from rs_panda_grasp.report_figures import (
@@ -33,6 +33,12 @@ from rs_panda_grasp.report_figures import (
     plot_curves,
     plot_traces,
 )
+from rs_panda_grasp.report_algorithms import ppo_against_sac
+from rs_panda_grasp.report_cells import REPORT_SEED, forget_evaluations
+from rs_panda_grasp.report_cells import evaluate_cell as _eval
+from rs_panda_grasp.report_cells import fraction as _frac
+from rs_panda_grasp.report_cells import on_distribution as _on
+from rs_panda_grasp.report_cells import percent as _pct
 from rs_panda_grasp.report_runs import Run, Stage, classify, load_run, sibling
 
 #: The paper's reported numbers (Tables 1-3, Section 5).
@@ -48,58 +54,6 @@ OBJECTS = ["PandaGraspCube", "PandaGraspSmallCube", "PandaGraspCylinder", "Panda
 R_OPTIONS: dict[str, Any] = {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02}
 #: Table 1's "nominal spot": a small xy jitter so that a deterministic policy's episodes differ.
 NOMINAL_JITTER: dict[str, Any] = {"object_xy_range": [0.01, 0.01], "joint_noise": 0.0}
-#: Evaluation seeds start here: training draws its episodes from seeds 0-15 (one stream per env),
-#: DAgger from 1,000,000+ and checkpoint selection from stage seed + 20,000.
-REPORT_SEED = 424_242
-#: Options that describe the training distribution, replaced by each cell's own distribution.
-_DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
-
-
-_EVALUATIONS: dict[str, dict] = {}
-
-
-def _eval(stage: Stage | None, env: str, options: dict, episodes: int, workers: int | None, trace: bool = False):
-    """One cell's evaluation (the same cell asked twice in a report is evaluated once)."""
-    from rs_panda_grasp.evaluate import evaluate
-
-    if stage is None or stage.final is None:
-        return None
-    key = json.dumps([str(stage.final.resolve()), env, options, episodes, trace], sort_keys=True, default=str)
-    if key not in _EVALUATIONS:
-        _EVALUATIONS[key] = evaluate(str(stage.final), env, options, episodes=episodes, seed=REPORT_SEED, workers=workers, trace=trace)
-    return _EVALUATIONS[key]
-
-
-def _frac(result: dict | None) -> str:
-    if result is None:
-        return "missing"
-    return f"{result['successes']}/{result['episodes']}"
-
-
-def _pct(result: dict | None) -> str:
-    """Success with its 95% interval over *distinct* episodes (one distinct episode: no interval)."""
-    if result is None:
-        return "missing"
-    distinct = result.get("distinct_episodes", result["episodes"])
-    if distinct == 1:
-        outcome = "succeeds" if result["successes"] else "fails"
-        if result["episodes"] == 1:
-            return f"{outcome} (1 episode)"
-        return f"{outcome} (1 distinct start; {result['episodes']} identical episodes)"
-    lo, hi = result["success_rate_ci95"]
-    text = f"{format_percent(result['success_rate'])}% ({result['successes']}/{result['episodes']}; 95% CI {100 * lo:.0f}-{100 * hi:.0f})"
-    if distinct < result["episodes"]:
-        text += f", only {distinct} distinct"
-    return text
-
-
-def _on(options: dict, distribution: dict) -> dict:
-    """``options`` (horizon, reward...) with the training distribution replaced by ``distribution``."""
-    out = {k: v for k, v in options.items() if k not in _DISTRIBUTION_KEYS}
-    out.update(distribution)
-    return out
-
-
 @dataclass
 class _Context:
     """What every section of the report reads (and the lines and missing items it appends to)."""
@@ -297,6 +251,11 @@ def _curves(c: _Context) -> None:
         lines += ["missing: no progress.csv found", ""]
 
 
+def _ppo_sac(c: _Context) -> None:
+    """Figs. 5-6: PPO against SAC on the same task."""
+    ppo_against_sac(c.root, c.run_dir, c.fig_dir, c.episodes, c.workers, c.lines, c.missing)
+
+
 def _one_shot(c: _Context) -> None:
     """One-shot."""
     run, run_dir, root, fig_dir, episodes, workers = c.run, c.run_dir, c.root, c.fig_dir, c.episodes, c.workers
@@ -338,7 +297,7 @@ def _penalty_weights(c: _Context) -> None:
         c.lines += ["missing", ""]
 
 
-_SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _one_shot, _penalty_weights)
+_SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _ppo_sac, _one_shot, _penalty_weights)
 
 
 def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None) -> pathlib.Path:
@@ -349,7 +308,7 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     run = load_run(run_dir)
     if not run.stages:
         raise ValueError(f"{run_dir}: no stage directories (with stage.yaml) found")
-    _EVALUATIONS.clear()  # checkpoints may have changed since an earlier report in this process
+    forget_evaluations()
     root = pathlib.Path(runs_root) if runs_root else run_dir.parent
     fig_dir = run_dir / "report"
     fig_dir.mkdir(exist_ok=True)

@@ -118,3 +118,31 @@ def plot_traces(traces: dict[str, Any], key: str, path: pathlib.Path, ylabel: st
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
+
+
+def plot_success(curves: dict[str, list[dict[str, float]]], path: pathlib.Path, ylabel: str) -> bool:
+    """Smoothed success curves (``timesteps``, ``wall_seconds``, ``success``) against steps and against wall-clock."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)
+    drawn = False
+    for label, points in curves.items():
+        if not points:
+            continue
+        for ax, x in zip(axes, ("timesteps", "wall_seconds")):
+            ax.plot([p[x] for p in points], [p["success"] for p in points], label=label)
+        drawn = True
+    for ax, xlabel in zip(axes, ("environment steps", "wall-clock seconds")):
+        ax.set_xlabel(xlabel)
+        ax.grid(alpha=0.3)
+        ax.set_ylim(-0.02, 1.02)
+    axes[0].set_ylabel(ylabel, fontsize=8)
+    if drawn:
+        axes[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return drawn

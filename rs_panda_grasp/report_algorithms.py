@@ -1,0 +1,112 @@
+"""The paper's Figs. 5-6: PPO against SAC on one task, from the sibling runs that trained each from scratch.
+
+The paper's claim is that SAC needs fewer environment steps and PPO less wall-clock. The SAC run
+(a sibling whose name contains ``sac``) is paired with the PPO run that trained on the same task:
+its first stage PPO, from scratch, on the SAC stage's env, without randomised object positions,
+joint noise or an object mix. Curves are the success of training episodes that began at q0
+(``q0_success_rate``: a PPO run with scripted warm starts is judged on the episodes evaluation
+sees), as a rolling mean over :data:`SMOOTHING_EPISODES` episodes.
+"""
+
+from __future__ import annotations
+
+import pathlib
+from typing import Any
+
+from rs_panda_grasp.gym_env import split_options
+from rs_panda_grasp.report_cells import DISTRIBUTION_KEYS, evaluate_cell, on_distribution, percent
+from rs_panda_grasp.report_figures import curve_columns, plot_success
+from rs_panda_grasp.report_runs import Run, Stage, load_run, sibling
+
+#: Episodes per point of the smoothed curves: SAC logs 4 episodes a row, PPO 16.
+SMOOTHING_EPISODES = 100
+#: The level whose first crossing the table reports (steps and wall-clock to get there).
+SUCCESS_LEVEL = 0.5
+
+
+def _randomised(options: dict[str, Any]) -> bool:
+    return any(options.get(key) not in (None, 0, 0.0, [0.0, 0.0], [0, 0]) for key in DISTRIBUTION_KEYS)
+
+
+def same_task_ppo(root: pathlib.Path, sac: Stage, exclude: pathlib.Path) -> Stage | None:
+    """The longest-trained PPO stage under ``root`` that learned the SAC stage's task from scratch."""
+    best: tuple[float, Stage] | None = None
+    for path in sorted(p for p in (root.iterdir() if root.exists() else []) if p.is_dir()):
+        if path.resolve() == exclude.resolve() or path.resolve() == sac.path.parent.resolve():
+            continue
+        run = load_run(path)
+        stage = run.stages[0] if run.stages else None
+        if stage is None or stage.algo != "ppo" or stage.config.get("start_from") or stage.env != sac.env:
+            continue
+        if _randomised(stage.config.get("env_options") or {}):
+            continue
+        steps = float(stage.config.get("timesteps", 0))
+        if best is None or steps > best[0]:
+            best = (steps, stage)
+    return best[1] if best else None
+
+
+def q0_success_curve(rows: list[dict[str, float]], window: int = SMOOTHING_EPISODES) -> list[dict[str, float]]:
+    """(timesteps, wall_seconds, success) per row: the success of the last ``window`` q0 episodes."""
+    cs, cw, _, cu = curve_columns(rows)
+    use_q0 = bool(rows) and "q0_success_rate" in rows[0] and "q0_episodes" in rows[0]
+    out, recent = [], []
+    for row in rows:
+        episodes = row.get("q0_episodes", 0.0) if use_q0 else row.get("episodes", 1.0)
+        rate = row.get("q0_success_rate" if use_q0 else (cu or ""), float("nan"))
+        if episodes > 0 and rate == rate:
+            recent.append((episodes, rate))
+        while len(recent) > 1 and sum(e for e, _ in recent[1:]) >= window:
+            recent.pop(0)
+        if recent and cs and cw:
+            total = sum(e for e, _ in recent)
+            out.append({"timesteps": row[cs], "wall_seconds": row[cw], "success": sum(e * r for e, r in recent) / total})
+    return out
+
+
+def first_reaching(curve: list[dict[str, float]], level: float = SUCCESS_LEVEL) -> dict[str, float] | None:
+    """The first point of a smoothed curve at or above ``level``."""
+    return next((p for p in curve if p["success"] >= level), None)
+
+
+def training_starts(stage: Stage) -> str:
+    """Where the stage's training episodes began: all at q0, or a share from scripted warm starts."""
+    first = float((stage.config.get("env_options") or {}).get("scripted_start", 0.0) or 0.0)
+    final = stage.config.get("scripted_start_final")
+    if first <= 0.0:
+        return "q0"
+    share = f"{first:.0%}" if final is None or float(final) == first else f"{first:.0%} -> {float(final):.0%}"
+    return f"{share} scripted warm starts"
+
+
+def ppo_against_sac(root: pathlib.Path, run_dir: pathlib.Path, fig_dir: pathlib.Path, episodes: int, workers: int | None,
+                    lines: list[str], missing: list[str]) -> None:
+    """The report's section: both curves against steps and wall-clock, and both final policies evaluated alike."""
+    lines += ["## PPO against SAC on the same task (Figs. 5-6)", ""]
+    sac_run: Run | None = sibling(root, "sac", run_dir)
+    sac = sac_run.stages[0] if sac_run and sac_run.stages else None
+    ppo = same_task_ppo(root, sac, run_dir) if sac else None
+    if sac is None or ppo is None:
+        missing.append(f"PPO/SAC comparison: {'a SAC run (*sac*)' if sac is None else 'a PPO run from scratch on ' + sac.env} under {root}")
+        lines += ["missing", ""]
+        return
+    pairs = {f"{s.path.parent.name}/{s.name} ({s.algo}{'' if s.final else ', unfinished'})": s for s in (ppo, sac)}
+    curves = {label: q0_success_curve(stage.curve()) for label, stage in pairs.items()}
+    plot_success(curves, fig_dir / "ppo_vs_sac.png", f"training episodes from q0 that lift, rolling mean of {SMOOTHING_EPISODES}")
+    lines += [f"Both on `{sac.env}` from scratch. Curves: the share of training episodes from q0 that lift, over the last "
+              f"{SMOOTHING_EPISODES}. Evaluation: the nominal start (one distinct episode) and {episodes} episodes with 2% joint noise, "
+              "deterministic policy.", "", "![PPO against SAC](report/ppo_vs_sac.png)", "",
+              f"| run | training starts | steps | training wall-clock | steps/s | first at {SUCCESS_LEVEL:.0%} (steps, wall-clock) | "
+              "nominal start | 2% joint noise |", "|---|---|---|---|---|---|---|---|"]
+    for label, stage in pairs.items():
+        curve = curves[label]
+        options, _ = split_options(stage.config.get("env_options") or {})  # evaluation never warm-starts
+        nominal = evaluate_cell(stage, stage.env, on_distribution(options, {}), 1, workers)
+        noisy = evaluate_cell(stage, stage.env, on_distribution(options, {"joint_noise": 0.02}), episodes, workers)
+        end = curve[-1] if curve else None
+        first = first_reaching(curve)
+        reached = f"{first['timesteps']:,.0f}, {first['wall_seconds']:,.0f} s" if first else "never"
+        trained = f"{end['timesteps']:,.0f} | {end['wall_seconds']:,.0f} s | {end['timesteps'] / max(end['wall_seconds'], 1e-9):,.0f}" if end else "- | - | -"
+        lines.append(f"| `{label}` | {training_starts(stage)} | {trained} | {reached} | {percent(nominal)} | {percent(noisy)} |")
+    lines += ["", "Paper: SAC reaches the task in fewer steps, PPO in less wall-clock. Wall-clock is as logged while training, "
+              "on whatever else shared the machine then (runs/README.md).", ""]

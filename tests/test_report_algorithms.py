@@ -1,0 +1,78 @@
+"""The report's PPO-against-SAC section: which runs it pairs, how it smooths, what it writes."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import imageio.v3 as iio
+import pytest
+import yaml
+
+from rs_panda_grasp.report_algorithms import first_reaching, ppo_against_sac, q0_success_curve, same_task_ppo
+from rs_panda_grasp.report_runs import load_run
+
+COLUMNS = ["timesteps", "wall_seconds", "episodes", "mean_return", "success_rate", "q0_episodes", "q0_success_rate"]
+
+
+def _stage(root: Path, run: str, config: dict, rows: list[list[float]]) -> Path:
+    stage = root / run / "base"
+    stage.mkdir(parents=True)
+    (stage / "stage.yaml").write_text(yaml.safe_dump({"index": 0, "name": "base", **config}))
+    with (stage / "progress.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(COLUMNS)
+        w.writerows(rows)
+    return stage
+
+
+@pytest.fixture
+def runs(tmp_path):
+    cube = {"env": "PandaGraspCube", "env_options": {"horizon": 600}}
+    # SAC: 4 episodes a row, all from q0; lifts from the third row on
+    _stage(tmp_path, "sac_base_sbx", {**cube, "algo": "sac", "timesteps": 40}, [[10 * i, 100.0 * i, 4, 0, float(i >= 3), 4, float(i >= 3)] for i in range(1, 5)])
+    # PPO from scratch on the same task with warm starts: judged on its q0 episodes only
+    warm = {**cube, "env_options": {"horizon": 600, "scripted_start": 0.8}, "scripted_start_final": 0.0}
+    _stage(tmp_path, "practical", {**warm, "algo": "ppo", "timesteps": 30}, [[10, 5.0, 16, 0, 0.9, 4, 0.0], [20, 10.0, 16, 0, 0.9, 4, 1.0]])
+    # not the same task: randomised positions, a warm start from another stage, another env, a longer run of each
+    _stage(tmp_path, "robust", {**cube, "algo": "ppo", "timesteps": 900, "env_options": {"object_xy_range": [0.08, 0.08]}}, [[10, 1.0, 16, 0, 1, 16, 1]])
+    _stage(tmp_path, "adapted", {**cube, "algo": "ppo", "timesteps": 900, "start_from": "x"}, [[10, 1.0, 16, 0, 1, 16, 1]])
+    _stage(tmp_path, "moving", {"env": "PandaGraspMovingCube", "algo": "ppo", "timesteps": 900}, [[10, 1.0, 16, 0, 1, 16, 1]])
+    return tmp_path
+
+
+def test_pairs_sac_with_the_ppo_run_that_learned_its_task_from_scratch(runs):
+    sac = load_run(runs / "sac_base_sbx").stages[0]
+    chosen = same_task_ppo(runs, sac, runs / "recommended")
+    assert chosen is not None and chosen.path.parent.name == "practical"
+
+
+def test_curve_is_a_rolling_mean_over_q0_episodes_and_reports_its_first_crossing():
+    rows = [{"timesteps": 10.0 * i, "wall_seconds": float(i), "episodes": 16.0, "success_rate": 1.0,
+             "q0_episodes": 2.0, "q0_success_rate": float(i % 2)} for i in range(1, 7)]
+    curve = q0_success_curve(rows, window=4)  # the last 4 q0 episodes: two rows
+    assert [p["success"] for p in curve] == [1.0, 0.5, 0.5, 0.5, 0.5, 0.5]
+    assert first_reaching(curve, 0.75) == curve[0] and first_reaching(curve, 0.9) == curve[0]
+    assert first_reaching([{**p, "success": 0.2} for p in curve], 0.5) is None
+    plain = q0_success_curve([{k: v for k, v in r.items() if not k.startswith("q0")} for r in rows], window=100)
+    assert [p["success"] for p in plain] == [1.0] * 6  # no q0 columns: the training success rate
+
+
+def test_section_writes_the_figure_and_one_row_per_algorithm(runs):
+    lines: list[str] = []
+    missing: list[str] = []
+    (runs / "recommended").mkdir()
+    ppo_against_sac(runs, runs / "recommended", runs, episodes=5, workers=1, lines=lines, missing=missing)
+    assert not missing
+    ppo_row = next(line for line in lines if line.startswith("| `practical/base (ppo, unfinished)` |"))
+    sac_row = next(line for line in lines if line.startswith("| `sac_base_sbx/base (sac, unfinished)` |"))
+    assert "| 80% -> 0% scripted warm starts | 20 | 10 s | 2 | 20, 10 s | missing | missing |" in ppo_row
+    assert "| q0 | 40 | 400 s | 0 | 40, 400 s |" in sac_row  # 8 of its 16 q0 episodes lifted by row 4: 50%
+    assert iio.imread(runs / "ppo_vs_sac.png").std() > 1
+
+
+def test_section_says_what_is_missing(tmp_path):
+    lines: list[str] = []
+    missing: list[str] = []
+    ppo_against_sac(tmp_path, tmp_path / "recommended", tmp_path, 5, 1, lines, missing)
+    assert lines[-2:] == ["missing", ""] and "a SAC run" in missing[0]
