@@ -87,15 +87,17 @@ stages:
   - name: smoothing
     start_from: redundancy
     # DAgger from the smoothest teacher that still lifts (docs/measurements.md, "The smoothness-speed
-    # frontier"): braking at 2 m/s^2 onto each target, joint accelerations within 6 rad/s^2, 0.25 m/s,
-    # a 5 cm approach height and a 0.13 m lift; any object on R, 100 episodes: 99/100, mean |qddot|
-    # 0.679 -> 0.444, torque smoothness 0.136 -> 0.087. PPO alone from the clone moved |qddot| 0.682 ->
-    # 0.669. The obstacle stage learns from the same teacher, so that it keeps what this stage gained.
+    # frontier"): braking at 2 m/s^2 onto each target, joint accelerations within 4 rad/s^2, 0.25 m/s,
+    # a 3 cm approach height entered early (descent cone 0.6), a lift at 0.16 m/s that runs on towards
+    # 0.2 m instead of stopping at 0.13, and the two roll joints weighted down (0.1, 0.2) in the hand's
+    # least squares; any object on R, 100 episodes: 95/100, mean |qddot| 0.341, torque smoothness 0.062
+    # (the previous teacher: 99/100, 0.444, 0.087). PPO alone from the clone moved |qddot| 0.682 ->
+    # 0.669, and a 4x heavier smoothness weight changed nothing: the teacher is the lever.
     pretrain:
       rounds: 4
       episodes_per_round: 100
-      teacher: &smooth_teacher
-        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+      teacher:
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.2, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.16, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2}
     timesteps: 240000
     env_options: {reward: {joint_limits: 1.0, smoothness: 0.5}}
     ppo: {gae_lambda: 0.99}
@@ -106,9 +108,13 @@ stages:
     # DAgger on the obstacle scene first (training/pretrain.py, warm start: the policy acts, the teacher
     # labels): PPO alone from the previous base left 5/100 episodes with a collision (target 0 in 200);
     # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+),
-    # the smoothing stage's teacher too (40/40, none, mean |qddot| 0.439).
+    # the previous smoothing stage's teacher too (40/40, none, mean |qddot| 0.439): this stage keeps it,
+    # since the obstacles call for the straight descent from 5 cm.
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
-    pretrain: {rounds: 4, episodes_per_round: 100, teacher: *smooth_teacher}
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
     timesteps: 240000
     env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
     ppo: {gae_lambda: 0.99}

@@ -19,6 +19,9 @@ import numpy as np
 
 from rs_panda_grasp.tasks.base import PandaGraspEnv
 
+#: Arm joint indices of the Panda's upper-arm roll (joint 3) and forearm roll (joint 5).
+UPPER_ARM_ROLL, FOREARM_ROLL = 2, 4
+
 
 @dataclass
 class ScriptedGrasp:
@@ -89,6 +92,15 @@ class ScriptedGrasp:
     #: its measured velocity, so the velocity law's acceleration k_v (ref - qdot) is at most the bound
     #: on every joint alike (a bound on ref - qdot alone would starve the wrist, k_v 0.5 and 0.1).
     joint_acceleration_limit: float = 0.0
+    #: The hand's top speed (m/s) while lifting (0: ``max_speed``). Success is the object 0.1 m up at
+    #: any step, and the lift reverses the shoulder's descent: a slower lift is a smaller reversal.
+    lift_speed: float = 0.0
+    #: Weights of the two roll joints in the damped least squares (1: plain DLS): the upper-arm roll
+    #: (joint 3) and the forearm roll (joint 5). The minimum-norm solution shares the hand's sideways
+    #: motion between them and the base, and as the arm turns that share swings back and forth; a
+    #: roll joint weighted down moves less, and the L1 acceleration with it (docs/measurements.md).
+    upper_arm_roll_weight: float = 1.0
+    forearm_roll_weight: float = 1.0
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -100,6 +112,10 @@ class ScriptedGrasp:
         self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
         self._jacp = np.zeros((3, env._mj_model.nv))
         self._jacr = np.zeros((3, env._mj_model.nv))
+        self._dls_weight = None
+        if (self.upper_arm_roll_weight, self.forearm_roll_weight) != (1.0, 1.0):
+            self._dls_weight = np.ones(len(env._arm_dof))
+            self._dls_weight[[UPPER_ARM_ROLL, FOREARM_ROLL]] = self.upper_arm_roll_weight, self.forearm_roll_weight
 
     def speed_cap(self, distance: float) -> float:
         """The hand's top speed (m/s) at ``distance`` (m) from its target: max_speed, braking near it."""
@@ -120,7 +136,9 @@ class ScriptedGrasp:
         err = 0.5 * sum(np.cross(R[:, i], self.hold_rot[:, i]) for i in range(3))
         w = self.orientation_gain * err
         twist = np.concatenate([v_lin, w])
-        JJt = J @ J.T + self.damping * np.eye(6)
+        weight = self._dls_weight
+        JW = J if weight is None else J * weight
+        JJt = JW @ J.T + self.damping * np.eye(6)
         if self.limit_clamp and self.limit_push > 0.0:
             away = self._away_from_limits()
             clamped = away != 0.0
@@ -129,10 +147,10 @@ class ScriptedGrasp:
                 free = J * ~clamped  # task columns of the joints still free
                 rest = free.T @ np.linalg.solve(free @ free.T + self.damping * np.eye(6), twist - J @ fixed)
                 return fixed + rest
-        qdot = J.T @ np.linalg.solve(JJt, twist)
+        qdot = JW.T @ np.linalg.solve(JJt, twist)
         if self.limit_avoidance > 0.0 or self.limit_push > 0.0:
             away = self._away_from_limits()
-            qdot += self._null_space(J, JJt) @ (self.limit_avoidance * away) + self.limit_push * away
+            qdot += self._null_space(J, JW, JJt) @ (self.limit_avoidance * away) + self.limit_push * away
         return qdot
 
     def _away_from_limits(self) -> np.ndarray:
@@ -146,9 +164,9 @@ class ScriptedGrasp:
         return push_up - push_down
 
     @staticmethod
-    def _null_space(J: np.ndarray, JJt: np.ndarray) -> np.ndarray:
-        """I - J+ J with the damped pseudo-inverse of the task (joint motions that leave the grip site still)."""
-        return np.eye(J.shape[1]) - J.T @ np.linalg.solve(JJt, J)
+    def _null_space(J: np.ndarray, JW: np.ndarray, JJt: np.ndarray) -> np.ndarray:
+        """I - J+ J with the (weighted) damped pseudo-inverse of the task (joint motions that leave the grip site still)."""
+        return np.eye(J.shape[1]) - JW.T @ np.linalg.solve(JJt, J)
 
     def stage_from_state(self, grip: np.ndarray, obj: np.ndarray) -> str:
         """The stage the current state calls for: lift when held, close at the grasp point,
@@ -209,6 +227,8 @@ class ScriptedGrasp:
         v = self.gain * (target - grip)
         speed = np.linalg.norm(v)
         cap = self.speed_cap(float(np.linalg.norm(target - grip)))
+        if self.stage == "lift" and self.lift_speed > 0.0:
+            cap = min(cap, self.lift_speed)
         if speed > cap:
             v *= cap / speed
         v += feed_forward
