@@ -96,9 +96,9 @@ class ScriptedGrasp:
     #: any step, and the lift reverses the shoulder's descent: a slower lift is a smaller reversal.
     lift_speed: float = 0.0
     #: Weights of the two roll joints in the damped least squares (1: plain DLS): the upper-arm roll
-    #: (joint 3) and the forearm roll (joint 5). The minimum-norm solution shares the hand's sideways
-    #: motion between them and the base, and as the arm turns that share swings back and forth; a
-    #: roll joint weighted down moves less, and the L1 acceleration with it (docs/measurements.md).
+    #: (joint 3) and the forearm roll (joint 5). The solution minimises sum(qdot_i^2 / w_i) along the
+    #: arm's one redundant direction; the plain minimum norm swings these joints back and forth as
+    #: the arm turns, and weighting them down cut the teacher's L1 acceleration (docs/measurements.md).
     upper_arm_roll_weight: float = 1.0
     forearm_roll_weight: float = 1.0
 

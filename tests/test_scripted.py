@@ -118,3 +118,53 @@ def test_braking_caps_the_hands_speed_at_constant_deceleration(cube_env):
     assert np.isclose(script.speed_cap(0.02), np.sqrt(2 * 1.0 * 0.02))
     assert ScriptedGrasp().speed_cap(0.02) == ScriptedGrasp().max_speed
     assert run_scripted_episode(cube_env, script)["success"]
+
+
+def test_lift_speed_caps_the_hands_rise_and_not_the_approach():
+    env = make_task("PandaGraspCube", {"horizon": 600})
+    rises: dict[float, list[float]] = {}
+    approach_peak: dict[float, float] = {}
+    for cap in (0.0, 0.1):
+        script = ScriptedGrasp(lift_speed=cap)
+        heights: list[tuple[str, float]] = []
+        rollout.run_episode(env, script, 424242, on_step=lambda step: heights.append((script.stage, float(env._mj_data.site_xpos[env._grip_site][2]))))
+        speeds = [(b - a) / env.control_timestep for (_, a), (s, b) in zip(heights, heights[1:])]
+        rises[cap] = [v for (s, _), v in zip(heights[1:], speeds) if s == "lift"]
+        approach_peak[cap] = max(abs(v) for (s, _), v in zip(heights[1:], speeds) if s == "approach")
+    env.close()
+    assert max(rises[0.0]) > 0.2  # the hand lifts at up to max_speed (0.5 m/s) without the cap
+    assert 0.07 < max(rises[0.1]) <= 0.1 + 1e-3  # with it, it rises at no more than 0.1 m/s
+    assert approach_peak[0.1] == approach_peak[0.0]  # the other stages are untouched
+
+
+def test_roll_weights_solve_the_same_hand_motion_at_the_least_weighted_joint_norm(cube_env):
+    # 6 task rows on 7 joints: the weights pick the solution along the one redundant direction that
+    # minimises sum(qdot_i^2 / w_i); a roll joint weighted down alone moves less
+    import mujoco
+
+    from rs_panda_grasp.scripted import FOREARM_ROLL, UPPER_ARM_ROLL
+
+    cube_env.reset()
+    sideways = np.array([0.0, 0.2, -0.1])  # the hand's velocity (m/s): sideways and down
+    qdot = {}
+    for weights in ((1.0, 1.0), (0.1, 0.2), (0.1, 1.0), (1.0, 0.2)):
+        script = ScriptedGrasp(upper_arm_roll_weight=weights[0], forearm_roll_weight=weights[1])
+        script.reset(cube_env)
+        qdot[weights] = script._joint_velocity(sideways)
+    m, d = cube_env._mj_model, cube_env._mj_data
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jacp, jacr, cube_env._grip_site)
+    for q in qdot.values():  # each solves the hand's task to within the damping (orientation held: no rotation)
+        np.testing.assert_allclose(jacp[:, cube_env._arm_dof] @ q, sideways, atol=5e-3)
+        np.testing.assert_allclose(jacr[:, cube_env._arm_dof] @ q, 0.0, atol=1e-2)
+
+    def weighted_norm(q: np.ndarray, weights: tuple[float, float]) -> float:
+        w = np.ones(7)
+        w[[UPPER_ARM_ROLL, FOREARM_ROLL]] = weights
+        return float(np.sum(q**2 / w))
+
+    both = (0.1, 0.2)
+    assert weighted_norm(qdot[both], both) < 0.98 * weighted_norm(qdot[(1.0, 1.0)], both)
+    plain = qdot[(1.0, 1.0)]
+    assert abs(qdot[(0.1, 1.0)][UPPER_ARM_ROLL]) < 0.5 * abs(plain[UPPER_ARM_ROLL])
+    assert abs(qdot[(1.0, 0.2)][FOREARM_ROLL]) < 0.6 * abs(plain[FOREARM_ROLL])

@@ -7,7 +7,7 @@ env_options:
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
-    lift_height: 2.0, joint_limits: 1.0, smoothness: 0.5}
+    lift_height: 2.0, joint_limits: 1.0, smoothness: 2.0}
 algo: ppo
 timesteps: 240000
 seed: 1
@@ -47,5 +47,6 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05,
-    max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.2, approach_height: 0.03,
+    descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0,
+    lift_speed: 0.16, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2}
