@@ -15,20 +15,21 @@ from dataclasses import dataclass
 from pathlib import Path
 
 #: The objectives and where their curves come from: (term, title, [(stage dir, label), ...]).
-#: Paths are relative to the runs folder.
+#: Paths are relative to the runs folder. A label of None is the recommended curriculum's own stage,
+#: labelled with the weight its stage.yaml trained with.
 FAMILIES: tuple[tuple[str, str, tuple[tuple[str, str], ...]], ...] = (
     ("joint_limits", "redundancy: joints in the limit band per step", (
         ("recommended_weights/joint_limits_0p25", "weight 0.25"),
-        ("recommended/redundancy", "weight 1 (recommended stage)"),
+        ("recommended/redundancy", None),
         ("recommended_weights/joint_limits_4", "weight 4"),
     )),
     ("smoothness", "smoothing: tanh(mean |qddot|) per step", (
-        ("recommended/smoothing", "weight 0.5 (recommended stage)"),
+        ("recommended/smoothing", None),
         ("recommended_weights/smoothness_2", "weight 2"),
         ("recommended_weights/smoothness_8", "weight 8"),
     )),
     ("collision", "obstacles: share of steps in collision", (
-        ("recommended/obstacles", "weight 5 (recommended stage)"),
+        ("recommended/obstacles", None),
         ("recommended_weights/collision_20", "weight 20"),
     )),
 )
@@ -40,6 +41,16 @@ class Curve:
     steps: list[int]
     term_per_step: list[float]  # magnitude of the unweighted term per env step
     success: list[float]
+
+
+def stage_label(stage_dir: Path, term: str) -> str:
+    """The label of a recommended stage: the term's reward weight W in its stage.yaml, "weight W (recommended stage)"."""
+    import yaml
+
+    stage_yaml = stage_dir / "stage.yaml"
+    reward = yaml.safe_load(stage_yaml.read_text()).get("env_options", {}).get("reward", {}) if stage_yaml.is_file() else {}
+    weight = reward.get(term)
+    return "recommended stage" if weight is None else f"weight {weight:g} (recommended stage)"
 
 
 def read_curve(progress_csv: Path, term: str, label: str) -> Curve | None:
@@ -60,7 +71,10 @@ def write_figure(runs_root: Path, out_png: Path) -> list[str]:
     """One column per objective (term on top, success below); returns markdown lines, [] if no run."""
     found = []
     for term, title, sources in FAMILIES:
-        curves = [c for stage, label in sources if (c := read_curve(runs_root / stage / "progress.csv", term, label))]
+        curves = [
+            c for stage, label in sources
+            if (c := read_curve(runs_root / stage / "progress.csv", term, label or stage_label(runs_root / stage, term)))
+        ]
         if curves:
             found.append((term, title, curves))
     if not found:

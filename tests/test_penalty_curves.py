@@ -31,9 +31,10 @@ def test_figure_has_a_row_per_run_found_and_nothing_without_runs(tmp_path):
     assert not (tmp_path / "none.png").exists()
     _progress(tmp_path / "recommended_weights" / "joint_limits_4" / "progress.csv", [(100, 600, 0.9, -60.0), (200, 600, 0.8, -6.0)])
     _progress(tmp_path / "recommended" / "smoothing" / "progress.csv", [(100, 600, 0.9, 0.0)])
+    (tmp_path / "recommended" / "smoothing" / "stage.yaml").write_text("env_options:\n  reward: {lift_height: 2.0, smoothness: 2.0}\n")
     lines = write_figure(tmp_path, tmp_path / "out" / "weights.png")
     assert (tmp_path / "out" / "weights.png").stat().st_size > 0
     rows = lines[2:]
     assert len(rows) == 2
     assert rows[0].startswith("| joint_limits | weight 4 | 200 | 0.100 -> 0.010 | 0.90 -> 0.80 |")
-    assert rows[1].startswith("| smoothness | weight 0.5 (recommended stage) | 100 | 0.500 -> 0.500 |")
+    assert rows[1].startswith("| smoothness | weight 2 (recommended stage) | 100 | 0.500 -> 0.500 |")  # the stage's own weight
