@@ -87,20 +87,22 @@ stages:
   - name: smoothing
     start_from: redundancy
     # DAgger from the smoothest teacher that still lifts (docs/measurements.md, "The smoothness-speed
-    # frontier"): braking at 2 m/s^2 onto each target, joint accelerations within 4 rad/s^2, 0.25 m/s,
-    # a 3 cm approach height entered early (descent cone 0.6), a lift at 0.16 m/s that runs on towards
-    # 0.2 m instead of stopping at 0.13, and the two roll joints weighted down (0.1, 0.2) in the hand's
-    # least squares; any object on R, 100 episodes: 95/100, mean |qddot| 0.341, torque smoothness 0.062
-    # (the previous teacher: 99/100, 0.444, 0.087). PPO alone from the base moved |qddot| 0.682 -> 0.669.
-    # Smoothness weight 2.0 (0.5 elsewhere): from this teacher's clone PPO trades smoothness for lifts,
-    # and the weight sets the rate. Any object on R, 100 episodes, training seeds 0 / 1: 0.5: 98/100
+    # frontier", "A lift with the shoulder alone"): braking at 2 m/s^2 onto each target, joint
+    # accelerations within 4 rad/s^2, 0.25 m/s, a 3 cm approach height entered early (descent cone 0.6),
+    # the two roll joints weighted down (0.1, 0.2) in the hand's least squares, and a lift at 0.2 m/s by
+    # the shoulder alone that runs on towards 0.4 m (never stopping within the episode); any object on R,
+    # 100 episodes: 96/100, mean |qddot| 0.297, torque smoothness 0.061. The whole arm lifting at 0.16 m/s
+    # towards 0.2 m (this stage's teacher before): 95/100, 0.341, 0.062; the teacher before that: 99/100,
+    # 0.444, 0.087. PPO alone from the base moved |qddot| 0.682 -> 0.669.
+    # Smoothness weight 2.0 (0.5 elsewhere): from the previous teacher's clone PPO traded smoothness for
+    # lifts, and the weight set the rate. Any object on R, 100 episodes, training seeds 0 / 1: 0.5: 98/100
     # 0.361, 97/100 0.380; 2.0: 100/100 0.349, 96/100 0.362; 4.0 (seed 0): 92/100 0.346; 8.0 (seed 0,
     # last weights): 86/100 0.360; the clone itself (seed 0): 89/100 0.339 (docs/measurements.md).
     pretrain:
       rounds: 4
       episodes_per_round: 100
       teacher:
-        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.2, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.16, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2}
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
     timesteps: 240000
     env_options: {reward: {joint_limits: 1.0, smoothness: 2.0}}
     ppo: {gae_lambda: 0.99}

@@ -21,6 +21,8 @@ from rs_panda_grasp.tasks.base import PandaGraspEnv
 
 #: Arm joint indices of the Panda's upper-arm roll (joint 3) and forearm roll (joint 5).
 UPPER_ARM_ROLL, FOREARM_ROLL = 2, 4
+#: Arm joint index of the Panda's shoulder pitch (joint 2), the joint that raises the hand most per radian.
+SHOULDER = 1
 
 
 @dataclass
@@ -101,6 +103,12 @@ class ScriptedGrasp:
     #: the arm turns, and weighting them down cut the teacher's L1 acceleration (docs/measurements.md).
     upper_arm_roll_weight: float = 1.0
     forearm_roll_weight: float = 1.0
+    #: Lift with the shoulder alone (joint 2 at the lift's vertical speed over its own lever; the
+    #: other joints hold, apart from the limit push) instead of the whole arm holding the hand's
+    #: pose. The lift reverses the descent, and every joint that reverses pays its speed in L1
+    #: acceleration; one joint pays once. The hand pitches by the lift's angle (~0.2 rad), which
+    #: neither the grasp nor the success test minds (docs/measurements.md).
+    shoulder_lift: bool = False
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env
@@ -151,6 +159,18 @@ class ScriptedGrasp:
         if self.limit_avoidance > 0.0 or self.limit_push > 0.0:
             away = self._away_from_limits()
             qdot += self._null_space(J, JW, JJt) @ (self.limit_avoidance * away) + self.limit_push * away
+        return qdot
+
+    def _shoulder_lift(self, v_up: float) -> np.ndarray:
+        """Joint velocities that raise the grip site at ``v_up`` (m/s) with the shoulder alone, plus the limit push."""
+        env = self.env
+        mujoco.mj_jacSite(env._mj_model, env._mj_data, self._jacp, self._jacr, env._grip_site)
+        lever = float(self._jacp[2, env._arm_dof][SHOULDER])  # m of height per rad
+        qdot = np.zeros(len(env._arm_dof))
+        if abs(lever) > 1e-3:
+            qdot[SHOULDER] = v_up / lever
+        if self.limit_push > 0.0:
+            qdot += self.limit_push * self._away_from_limits()
         return qdot
 
     def _away_from_limits(self) -> np.ndarray:
@@ -232,7 +252,7 @@ class ScriptedGrasp:
         if speed > cap:
             v *= cap / speed
         v += feed_forward
-        qdot = self._joint_velocity(v)
+        qdot = self._shoulder_lift(v[2]) if self.shoulder_lift and self.stage == "lift" else self._joint_velocity(v)
         vmax = env._law.max_joint_velocity
         arm = np.clip(qdot / vmax, -1.0, 1.0)
         if self.joint_acceleration_limit > 0.0:
