@@ -168,3 +168,45 @@ def test_roll_weights_solve_the_same_hand_motion_at_the_least_weighted_joint_nor
     plain = qdot[(1.0, 1.0)]
     assert abs(qdot[(0.1, 1.0)][UPPER_ARM_ROLL]) < 0.5 * abs(plain[UPPER_ARM_ROLL])
     assert abs(qdot[(1.0, 0.2)][FOREARM_ROLL]) < 0.6 * abs(plain[FOREARM_ROLL])
+
+
+def test_shoulder_lift_raises_the_hand_with_one_joint_and_fewer_reversals():
+    # the lift by the shoulder alone: every other joint's command is zero (no limit push here), the
+    # hand still rises at the lift speed and the cube is lifted; summed over the arm, the joints'
+    # velocity changes during the lift (their L1 acceleration) are smaller than the whole arm's
+    from rs_panda_grasp.scripted import SHOULDER
+
+    env = make_task("PandaGraspCube", {"horizon": 600})
+    lift_actions: dict[bool, list[np.ndarray]] = {}
+    variation: dict[bool, float] = {}
+    peak_rise: dict[bool, float] = {}
+    for shoulder in (False, True):
+        script = ScriptedGrasp(lift_speed=0.15, shoulder_lift=shoulder)
+        trace: list[tuple[str, np.ndarray, np.ndarray, float]] = []
+        actions: list[np.ndarray] = []
+
+        class Recording:
+            def reset(self, env, script=script) -> None:
+                script.reset(env)
+
+            def __call__(self, obs, script=script, actions=actions) -> np.ndarray:
+                actions.append(script(obs))
+                return actions[-1]
+
+        def watch(step, script=script, trace=trace, actions=actions) -> None:
+            d = env._mj_data
+            trace.append((script.stage, actions[-1], d.qvel[env._arm_dof].copy(), float(d.site_xpos[env._grip_site][2])))
+
+        episode = rollout.run_episode(env, Recording(), 424242, on_step=watch)
+        assert episode.success, f"shoulder_lift={shoulder} did not lift the cube"
+        lifting = [k for k, (stage, *_) in enumerate(trace) if stage == "lift"]
+        assert len(lifting) > 50
+        lift_actions[shoulder] = [trace[k][1] for k in lifting]
+        variation[shoulder] = float(sum(np.abs(trace[k][2] - trace[k - 1][2]).sum() for k in lifting))
+        peak_rise[shoulder] = max((trace[k][3] - trace[k - 1][3]) / env.control_timestep for k in lifting)
+    env.close()
+    others = [j for j in range(7) if j != SHOULDER]
+    assert all(np.all(a[others] == 0.0) and a[SHOULDER] != 0.0 for a in lift_actions[True])
+    assert any(np.count_nonzero(a[:7]) > 1 for a in lift_actions[False])
+    assert 0.1 < peak_rise[True] <= 0.15 + 5e-3
+    assert variation[True] < 0.8 * variation[False]
