@@ -47,6 +47,6 @@ pretrain:
   learning_rate: 0.001
   log_std: -1.5
   value_epochs: 20
-  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.2, approach_height: 0.03,
+  teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03,
     descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0,
-    lift_speed: 0.16, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2}
+    lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
