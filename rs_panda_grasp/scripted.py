@@ -153,7 +153,8 @@ class ScriptedGrasp:
             if clamped.any():
                 fixed = np.where(clamped, self.limit_push * away, 0.0)
                 free = J * ~clamped  # task columns of the joints still free
-                rest = free.T @ np.linalg.solve(free @ free.T + self.damping * np.eye(6), twist - J @ fixed)
+                freeW = free if weight is None else free * weight
+                rest = freeW.T @ np.linalg.solve(freeW @ free.T + self.damping * np.eye(6), twist - J @ fixed)
                 return fixed + rest
         qdot = JW.T @ np.linalg.solve(JJt, twist)
         if self.limit_avoidance > 0.0 or self.limit_push > 0.0:

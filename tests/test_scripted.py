@@ -210,3 +210,47 @@ def test_shoulder_lift_raises_the_hand_with_one_joint_and_fewer_reversals():
     assert any(np.count_nonzero(a[:7]) > 1 for a in lift_actions[False])
     assert 0.1 < peak_rise[True] <= 0.15 + 5e-3
     assert variation[True] < 0.8 * variation[False]
+
+
+def test_roll_weights_also_shape_the_clamped_solution(cube_env):
+    # with limit_clamp the joints inside the margin move at the push velocity alone and the hand's task
+    # is solved on the others, a damped least squares: the roll weights apply to that solve as well.
+    # Its free part minimises |J_free q - b|^2 + damping * sum(q_i^2 / w_i): the weighted solution
+    # scores lower on its own objective than the unweighted one, the unweighted lower on the plain one
+    import mujoco
+
+    from rs_panda_grasp.scripted import FOREARM_ROLL, UPPER_ARM_ROLL
+
+    cube_env.reset()
+    sideways = np.array([0.0, 0.2, -0.1])
+    both = (0.1, 0.2)
+    qdot, clamped, script = {}, {}, {}
+    for weights in ((1.0, 1.0), both):
+        script[weights] = ScriptedGrasp(limit_push=1.0, limit_clamp=True, upper_arm_roll_weight=weights[0], forearm_roll_weight=weights[1])
+        script[weights].reset(cube_env)
+        clamped[weights] = script[weights]._away_from_limits() != 0.0
+        qdot[weights] = script[weights]._joint_velocity(sideways)
+    fixed = clamped[(1.0, 1.0)]
+    assert fixed.any()  # q0's elbow sits inside the push margin
+    np.testing.assert_array_equal(fixed, clamped[both])
+    np.testing.assert_allclose(qdot[(1.0, 1.0)][fixed], qdot[both][fixed])
+    assert not np.allclose(qdot[(1.0, 1.0)], qdot[both], atol=1e-3)
+
+    m, d = cube_env._mj_model, cube_env._mj_data
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    mujoco.mj_jacSite(m, d, jacp, jacr, cube_env._grip_site)
+    J = np.vstack([jacp[:, cube_env._arm_dof], jacr[:, cube_env._arm_dof]])
+    R = d.site_xmat[cube_env._grip_site].reshape(3, 3)
+    rot = script[both]
+    twist = np.concatenate([sideways, rot.orientation_gain * 0.5 * sum(np.cross(R[:, i], rot.hold_rot[:, i]) for i in range(3))])
+    fixed_part = np.where(fixed, qdot[both], 0.0)
+    target = twist - J @ fixed_part
+
+    def objective(q: np.ndarray, weights: tuple[float, float]) -> float:
+        w = np.ones(7)
+        w[[UPPER_ARM_ROLL, FOREARM_ROLL]] = weights
+        free = np.where(fixed, 0.0, q)
+        return float(np.sum((J @ free - target) ** 2) + rot.damping * np.sum(free**2 / w))
+
+    assert objective(qdot[both], both) < objective(qdot[(1.0, 1.0)], both)
+    assert objective(qdot[(1.0, 1.0)], (1.0, 1.0)) < objective(qdot[both], (1.0, 1.0))
