@@ -7,7 +7,7 @@ env_options:
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
-    lift_height: 2.0, joint_limits: 1.0, smoothness: 2.0}
+    lift_height: 2.0, joint_limits: 1.0, smoothness: 4.0}
 algo: ppo
 timesteps: 240000
 seed: 1
