@@ -44,6 +44,28 @@ def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it()
         GraspGymEnv("PandaGraspAnyObject", objects=["teapot"])
 
 
+def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_drawn():
+    """Parked: no contact, no motion. Drawn after being parked: rests on the table, not through it."""
+    env = GraspGymEnv("PandaGraspAnyObject")
+    seen = set()
+    for seed in range(12):
+        env.reset(seed=seed)
+        e, d = env.env, env.env._mj_data
+        bodies = {family: e.sim.model.body_name2id(obj.root_body) for family, obj in e.candidates.items()}
+        parked = [b for family, b in bodies.items() if family != e.active_family]
+        held = d.xpos[parked].copy()
+        start_z = d.xpos[bodies[e.active_family], 2]
+        for _ in range(30):
+            env.step(np.zeros(8))
+            geom_bodies = e._mj_model.geom_bodyid[np.r_[d.contact.geom1[: d.ncon], d.contact.geom2[: d.ncon]]]
+            assert not np.isin(geom_bodies, parked).any()
+        np.testing.assert_array_equal(d.xpos[parked], held)
+        assert abs(d.xpos[bodies[e.active_family], 2] - start_z) < 2e-3, e.active_family
+        assert np.isin(bodies[e.active_family], geom_bodies), e.active_family  # it rests on the table by contact
+        seen.add(e.active_family)
+    assert seen == set(OBJECT_FAMILIES)  # every family drawn, most of them after having been parked
+
+
 @pytest.mark.parametrize("family", OBJECT_FAMILIES)
 def test_stateless_teacher_lifts_every_object_from_a_randomised_start(family):
     env = GraspGymEnv("PandaGraspAnyObject", objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)

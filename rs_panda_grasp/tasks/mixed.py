@@ -6,6 +6,13 @@ well away from the robot, so switching objects never re-parses the XML (a hard r
 ~0.15 s, FACTS.md). The grasped object's ids (body, free joint, geoms) are re-pointed at reset;
 everything else (state, reward, success, scripted grasp) reads them and is unchanged. The parked
 objects are not in the state, so the policy sees exactly what it sees on the single-object tasks.
+
+Parked objects are out of the physics too: their geoms stop colliding (``geom_contype`` and
+``geom_conaffinity`` 0) and gravity compensation holds them still in the air where they were put,
+so they add no contacts. Resting on the floor they added ~10 contacts a step to the constraint
+solver, and the gym step of this scene ran at ~81% of the cube's; the constraint blocks are
+decoupled, so the robot and the grasped object follow the same trajectory as before to ~1e-15
+(``tests/test_recorded_trajectories.py`` checks them against the recording made with them on the floor).
 """
 
 from __future__ import annotations
@@ -72,9 +79,19 @@ class PandaGraspAnyObject(PandaGraspEnv):
         super()._load_model()
         # The cylinder's contact patch (see tasks/cylinder.py) needs multi-point convex collision.
         ET.SubElement(self.model.create_default_element("option"), "flag", attrib={"multiccd": "enable"})
+        # MuJoCo computes gravity compensation only if some body has it when the model compiles
+        # (``ngravcomp``); each reset then sets it per body: 1 parked, 0 for the grasped object.
+        for obj in self.candidates.values():
+            obj.get_obj().set("gravcomp", "1")
 
     def _setup_references(self) -> None:
         super()._setup_references()
+        m = self.sim.model._model
+        if getattr(self, "_collision_model", None) is not m:  # a new model (first or hard reset): its flags as compiled
+            self._collision_model = m
+            self._geom_contype = m.geom_contype.copy()
+            self._geom_conaffinity = m.geom_conaffinity.copy()
+        self._family_bodies = {family: self.sim.model.body_name2id(obj.root_body) for family, obj in self.candidates.items()}
         self._family_ids = {
             family: (
                 self.sim.model.get_joint_qpos_addr(obj.joints[0])[0],
@@ -98,3 +115,14 @@ class PandaGraspAnyObject(PandaGraspEnv):
             z = -float(obj.bottom_offset[2])
             d.qpos[qpos : qpos + 7] = [_PARK_X, _PARK_Y0 + i * _PARK_DY, z, 1.0, 0.0, 0.0, 0.0]
             d.qvel[qvel : qvel + 6] = 0.0
+        self._take_out_of_physics(family)
+
+    def _take_out_of_physics(self, active: str) -> None:
+        """The grasped object collides and falls as compiled; the parked ones neither collide nor fall."""
+        m = self.sim.model._model
+        for family, body in self._family_bodies.items():
+            geoms = m.geom_bodyid == body
+            parked = family != active
+            m.geom_contype[geoms] = 0 if parked else self._geom_contype[geoms]
+            m.geom_conaffinity[geoms] = 0 if parked else self._geom_conaffinity[geoms]
+            m.body_gravcomp[body] = 1.0 if parked else 0.0
