@@ -117,6 +117,10 @@ class ScriptedGrasp:
         d = env._mj_data
         initial = d.site_xmat[env._grip_site].reshape(3, 3)
         self.hold_rot = (initial if self.hold_rotation is None else np.asarray(self.hold_rotation).reshape(3, 3)).copy()
+        # rows of the held rotation in the two orders of the cross product's terms (see _orientation_error)
+        self._hold_rows_201 = self.hold_rot[[2, 0, 1]]
+        self._hold_rows_120 = self.hold_rot[[1, 2, 0]]
+        self._damping_eye = self.damping * np.eye(6)
         self.target_xy = env._mj_data.xpos[env._object_body][:2].copy()
         self._jacp = np.zeros((3, env._mj_model.nv))
         self._jacr = np.zeros((3, env._mj_model.nv))
@@ -135,18 +139,27 @@ class ScriptedGrasp:
         """The object's height at rest: twice its centre's height above what it stands on."""
         return 2.0 * (self.env.object_rest_z - self.env._object_support_z())
 
+    def _orientation_error(self, R: np.ndarray) -> np.ndarray:
+        """0.5 sum_i R[:, i] x hold[:, i], the rotation from the hand's frame to the held one.
+
+        The three cross products at once, each term as np.cross computes it (a_j b_k - a_k b_j) and
+        summed in the same order, so the result is the same to the bit; np.cross's per-call cost was
+        half of the teacher's solve.
+        """
+        crosses = R[[1, 2, 0]] * self._hold_rows_201 - R[[2, 0, 1]] * self._hold_rows_120
+        return 0.5 * (crosses[:, 0] + crosses[:, 1] + crosses[:, 2])
+
     def _joint_velocity(self, v_lin: np.ndarray) -> np.ndarray:
         env = self.env
         m, d = env._mj_model, env._mj_data
         mujoco.mj_jacSite(m, d, self._jacp, self._jacr, env._grip_site)
         J = np.vstack([self._jacp[:, env._arm_dof], self._jacr[:, env._arm_dof]])
-        R = d.site_xmat[env._grip_site].reshape(3, 3)
-        err = 0.5 * sum(np.cross(R[:, i], self.hold_rot[:, i]) for i in range(3))
+        err = self._orientation_error(d.site_xmat[env._grip_site].reshape(3, 3))
         w = self.orientation_gain * err
         twist = np.concatenate([v_lin, w])
         weight = self._dls_weight
         JW = J if weight is None else J * weight
-        JJt = JW @ J.T + self.damping * np.eye(6)
+        JJt = JW @ J.T + self._damping_eye
         if self.limit_clamp and self.limit_push > 0.0:
             away = self._away_from_limits()
             clamped = away != 0.0
@@ -154,7 +167,7 @@ class ScriptedGrasp:
                 fixed = np.where(clamped, self.limit_push * away, 0.0)
                 free = J * ~clamped  # task columns of the joints still free
                 freeW = free if weight is None else free * weight
-                rest = freeW.T @ np.linalg.solve(freeW @ free.T + self.damping * np.eye(6), twist - J @ fixed)
+                rest = freeW.T @ np.linalg.solve(freeW @ free.T + self._damping_eye, twist - J @ fixed)
                 return fixed + rest
         qdot = JW.T @ np.linalg.solve(JJt, twist)
         if self.limit_avoidance > 0.0 or self.limit_push > 0.0:

@@ -257,3 +257,27 @@ def test_pretrain_teacher_options_are_checked_against_the_script():
         make_stage({"pretrain": {"rounds": 1, "teacher": {"gain": "fast"}}})
     with pytest.raises(ConfigError, match="true or false for teacher.limit_clamp"):
         make_stage({"pretrain": {"rounds": 1, "teacher": {"limit_clamp": 1}}})
+
+
+@pytest.mark.parametrize("squash", ["env", False, True])
+def test_dagger_sampler_draws_what_sb3_draws(squash):
+    """The DAgger sampler's shortcut gives SB3's samples bit for bit, from the same generator state."""
+    import torch as th
+
+    from rs_panda_grasp.training.pretrain import action_sampler
+
+    stage = make_stage({"n_envs": 1, "policy": {"pi": [32, 32], "vf": [32, 32], "squash": squash, "log_std_init": -1.0}})
+    venv = make_vec_env(stage)
+    model, _ = build_model(stage, venv)
+    policy = model.policy
+    sample = action_sampler(policy)
+    obs = th.as_tensor(np.random.default_rng(0).normal(size=(20, 1, 46)))
+    with th.no_grad():
+        th.manual_seed(5)
+        ours = [sample(o) for o in obs]
+        th.manual_seed(5)
+        sb3 = [policy.get_distribution(o).sample() for o in obs]
+    venv.close()
+    for a, b in zip(ours, sb3):
+        assert a.shape == (1, 8) and th.equal(a, b)
+    assert not th.equal(ours[0], ours[1])  # it does sample

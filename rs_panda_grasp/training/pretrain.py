@@ -40,6 +40,8 @@ from typing import Any
 import numpy as np
 import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.distributions import DiagGaussianDistribution
+from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv, split_options
@@ -138,6 +140,31 @@ def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
 UNTRAINED_EPISODES = 5
 
 
+def action_sampler(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
+    """``obs -> policy.get_distribution(obs).sample()``, cheaper per call where the policy is SB3's diagonal Gaussian.
+
+    Why: DAgger samples one action per env step, and building a torch ``Normal`` (its argument
+    checks included) cost ~20% of the sampling. For SB3's ``DiagGaussianDistribution`` (the
+    ``squash: env`` and ``none`` policies) this runs the same operations without the object: the
+    actor's mean, std = ones * exp(log_std), then ``Normal.rsample``'s mean + eps * std with eps
+    from ``normal_()`` (SB3's ``sample`` is ``rsample``), so the numbers are the same to the bit
+    (tests/test_robust_training.py). Other distributions (the squashed ``atanh`` policy's) go
+    through SB3's own path.
+    """
+    plain_gaussian = (type(policy.action_dist) is DiagGaussianDistribution
+                      and type(policy)._get_action_dist_from_latent is ActorCriticPolicy._get_action_dist_from_latent)
+    if not plain_gaussian:
+        return lambda obs: policy.get_distribution(obs).sample()
+
+    def sample(obs: th.Tensor) -> th.Tensor:
+        features = policy.extract_features(obs, policy.pi_features_extractor)
+        mean = policy.action_net(policy.mlp_extractor.forward_actor(features))
+        std = th.ones_like(mean) * policy.log_std.exp()
+        return mean + th.empty_like(mean).normal_() * std
+
+    return sample
+
+
 def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mode: str, episodes: int, seed: int) -> dict[str, Any]:
     """Deterministic success of the policy as built, before any cloning (seeds below DAgger's)."""
     successes = steps = 0
@@ -197,6 +224,7 @@ def pretrain(
                        "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
         log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
         nominal = None
+        sample_action = action_sampler(policy)
         for r in range(cfg.rounds):
             successes = 0
             round_obs, round_returns = [], []
@@ -214,7 +242,7 @@ def pretrain(
                     else:
                         normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
                         with th.no_grad():
-                            sample = policy.get_distribution(th.as_tensor(normed)).sample().numpy().reshape(-1).astype(np.float64)
+                            sample = sample_action(th.as_tensor(normed)).numpy().reshape(-1).astype(np.float64)
                         # squash: env samples pre-tanh u (the env wrapper would squash it); true samples tanh(u)
                         action = np.tanh(sample) if mode == "env" else np.clip(sample, -1.0, 1.0)
                     ep_obs.append(obs.astype(np.float32))
