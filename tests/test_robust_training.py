@@ -8,9 +8,10 @@ from collections import Counter
 
 import numpy as np
 import pytest
+import torch as th
 import yaml
 
-from rs_panda_grasp.config import make_stage
+from rs_panda_grasp.config import ConfigError, make_stage
 from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
@@ -248,7 +249,7 @@ def test_limit_push_teacher_spends_fewer_steps_in_the_joint_limit_band_and_still
 
 
 def test_pretrain_teacher_options_are_checked_against_the_script():
-    from rs_panda_grasp.config import ConfigError
+
 
     make_stage({"pretrain": {"rounds": 1, "teacher": {"limit_push": 2.0, "limit_clamp": False}}})
     with pytest.raises(ConfigError, match="unknown 'limit_pusj'"):
@@ -264,7 +265,7 @@ def test_dagger_sampler_draws_what_sb3_draws(squash):
     """The DAgger sampler's shortcut gives SB3's samples bit for bit, from the same generator state."""
     import torch as th
 
-    from rs_panda_grasp.training.pretrain import action_sampler
+    from rs_panda_grasp.training.dagger_episodes import action_sampler
 
     stage = make_stage({"n_envs": 1, "policy": {"pi": [32, 32], "vf": [32, 32], "squash": squash, "log_std_init": -1.0}})
     venv = make_vec_env(stage)
@@ -281,3 +282,46 @@ def test_dagger_sampler_draws_what_sb3_draws(squash):
     for a, b in zip(ours, sb3):
         assert a.shape == (1, 8) and th.equal(a, b)
     assert not th.equal(ours[0], ours[1])  # it does sample
+
+
+def _pretrained(workers: int, squash: object = "env"):
+    from rs_panda_grasp.training.pretrain import pretrain
+
+    stage = make_stage(
+        {"env_options": {"horizon": 80, "object_xy_range": [0.02, 0.02]}, "n_envs": 1,
+         "ppo": {"rollout_steps": 80, "batch_size": 40}, "policy": {"pi": [32, 32], "vf": [32, 32], "squash": squash},
+         "pretrain": {"rounds": 2, "episodes_per_round": 5, "epochs": 3, "value_epochs": 2, "log_std": -1.0, "workers": workers}}
+    )
+    venv = make_vec_env(stage)
+    model, vecnorm = build_model(stage, venv)
+    result = pretrain(model, vecnorm, stage, log=lambda _: None)
+    venv.close()
+    weights = [p.detach().clone() for p in model.policy.parameters()]
+    return result, weights, vecnorm.obs_rms.mean.copy()
+
+
+def test_dagger_in_worker_processes_gives_the_same_result_for_any_worker_count():
+    """Each episode samples from a generator of its own seed: 2 and 3 workers (different episodes
+    per process, and after different predecessors) build the same dataset, so the same policy."""
+    two, three, one = _pretrained(2), _pretrained(3), _pretrained(1)
+    assert two[0].env_steps == three[0].env_steps == one[0].env_steps == 5 * 80 + 2 * 5 * 80
+    assert [r["actor_loss"] for r in two[0].rounds] == [r["actor_loss"] for r in three[0].rounds]
+    assert two[0].value_loss == three[0].value_loss
+    assert all(th.equal(a, b) for a, b in zip(two[1], three[1]))
+    np.testing.assert_array_equal(two[2], three[2])
+    # round 0 (the teacher acts) is the same data as in one process; the policy's rounds are not (other draws)
+    assert two[0].rounds[1]["actor_loss"] == one[0].rounds[1]["actor_loss"]
+    assert two[0].rounds[2]["actor_loss"] != one[0].rounds[2]["actor_loss"]
+
+
+def test_dagger_workers_refuse_the_squashed_policy_before_anything_runs(tmp_path):
+    from rs_panda_grasp.training.config import load_config
+
+    path = tmp_path / "workers.yaml"
+    stage = {"name": "base", "timesteps": 100, "policy": {"squash": True}, "pretrain": {"rounds": 1, "workers": 2}}
+    path.write_text(yaml.safe_dump({"run": "w", "stages": [stage]}))
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.workers: more than 1 needs policy.squash env or false"):
+        load_config(path, check_envs=False)
+    stage["policy"]["squash"] = "env"
+    path.write_text(yaml.safe_dump({"run": "w", "stages": [stage]}))
+    assert load_config(path, check_envs=False).stages[0].section("pretrain").workers == 2

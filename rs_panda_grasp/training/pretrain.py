@@ -40,17 +40,21 @@ from typing import Any
 import numpy as np
 import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.distributions import DiagGaussianDistribution
-from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv, split_options
-from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+from rs_panda_grasp.scripted import nominal_hand_rotation
+from rs_panda_grasp.training.dagger_episodes import (
+    EpisodeWorkers,
+    GaussianActor,
+    Normalizer,
+    action_sampler,
+    collect_episode,
+    policy_action,
+)
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.sections import PretrainSection, squash_mode
 
-#: Labels are clipped to this magnitude: atanh(0.97) = 2.1 keeps the squashed mean finite.
-LABEL_CLIP = 0.97
 #: Training episodes' seeds start here (+ 100,000 per stage seed): far from evaluation seeds
 #: (stage seed + 10,000 and + 20,000 in training; 424,242 and up in the shipped results).
 SEED_BASE = 1_000_000
@@ -127,42 +131,8 @@ def _set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
     vecnorm.obs_rms.count = float(len(obs))
 
 
-def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
-    out = np.zeros(len(rewards))
-    running = 0.0
-    for t in range(len(rewards) - 1, -1, -1):
-        running = rewards[t] + gamma * running
-        out[t] = running
-    return out
-
-
 #: Episodes of the untrained policy measured before cloning (the curve's starting point).
 UNTRAINED_EPISODES = 5
-
-
-def action_sampler(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
-    """``obs -> policy.get_distribution(obs).sample()``, cheaper per call where the policy is SB3's diagonal Gaussian.
-
-    Why: DAgger samples one action per env step, and building a torch ``Normal`` (its argument
-    checks included) cost ~20% of the sampling. For SB3's ``DiagGaussianDistribution`` (the
-    ``squash: env`` and ``none`` policies) this runs the same operations without the object: the
-    actor's mean, std = ones * exp(log_std), then ``Normal.rsample``'s mean + eps * std with eps
-    from ``normal_()`` (SB3's ``sample`` is ``rsample``), so the numbers are the same to the bit
-    (tests/test_robust_training.py). Other distributions (the squashed ``atanh`` policy's) go
-    through SB3's own path.
-    """
-    plain_gaussian = (type(policy.action_dist) is DiagGaussianDistribution
-                      and type(policy)._get_action_dist_from_latent is ActorCriticPolicy._get_action_dist_from_latent)
-    if not plain_gaussian:
-        return lambda obs: policy.get_distribution(obs).sample()
-
-    def sample(obs: th.Tensor) -> th.Tensor:
-        features = policy.extract_features(obs, policy.pi_features_extractor)
-        mean = policy.action_net(policy.mlp_extractor.forward_actor(features))
-        std = th.ones_like(mean) * policy.log_std.exp()
-        return mean + th.empty_like(mean).normal_() * std
-
-    return sample
 
 
 def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mode: str, episodes: int, seed: int) -> dict[str, Any]:
@@ -214,6 +184,7 @@ def pretrain(
     rounds: list[dict[str, Any]] = []
     env_steps = episodes = 0
     last_round_returns: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
+    pool: EpisodeWorkers | None = None
     try:
         with th.no_grad():
             policy.log_std.fill_(cfg.log_std)
@@ -223,47 +194,32 @@ def pretrain(
         rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
                        "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
         log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
-        nominal = None
+        # the grip site's rotation at q0 depends on the arm's joints alone: any reset state gives the same
+        nominal = nominal_hand_rotation(env.env)
         sample_action = action_sampler(policy)
+        if cfg.workers > 1:
+            pool = EpisodeWorkers(cfg.workers, settings.env, options, cfg.teacher, nominal, gamma)
         for r in range(cfg.rounds):
-            successes = 0
-            round_obs, round_returns = [], []
-            for _ in range(cfg.episodes_per_round):
-                obs, _ = env.reset(seed=SEED_BASE + 100_000 * seed + episodes)
-                if nominal is None:
-                    nominal = nominal_hand_rotation(env.env)
-                script = ScriptedGrasp(hold_rotation=nominal, stateless=True, **cfg.teacher)
-                script.reset(env.env)
-                ep_obs, ep_labels, ep_rewards, success = [], [], [], False
-                for _ in range(env.env.horizon):
-                    expert = script()
-                    if r == 0 and not warm:
-                        action = expert
-                    else:
-                        normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
-                        with th.no_grad():
-                            sample = sample_action(th.as_tensor(normed)).numpy().reshape(-1).astype(np.float64)
-                        # squash: env samples pre-tanh u (the env wrapper would squash it); true samples tanh(u)
-                        action = np.tanh(sample) if mode == "env" else np.clip(sample, -1.0, 1.0)
-                    ep_obs.append(obs.astype(np.float32))
-                    ep_labels.append(np.clip(expert, -LABEL_CLIP, LABEL_CLIP).astype(np.float32))
-                    obs, reward, terminated, truncated, info = env.step(action)
-                    ep_rewards.append(reward)
-                    success |= bool(info["success"])
-                    env_steps += 1
-                    if terminated or truncated:
-                        break
-                episodes += 1
-                successes += int(success)
-                observations.extend(ep_obs)
-                labels.extend(ep_labels)
-                round_obs.append(np.stack(ep_obs))
-                round_returns.append(_discounted(ep_rewards, gamma))
-            data_obs = np.stack(observations)
+            policy_acts = not (r == 0 and not warm)
+            seeds = [SEED_BASE + 100_000 * seed + episodes + i for i in range(cfg.episodes_per_round)]
+            normalize = Normalizer.of(vecnorm)
+            if pool is not None:
+                round_episodes = pool.collect(seeds, GaussianActor(policy, mode) if policy_acts else None, normalize)
+            else:
+                act = policy_action(sample_action, normalize, mode) if policy_acts else None
+                round_episodes = [collect_episode(env, cfg.teacher, nominal, act, s, gamma) for s in seeds]
+            episodes += len(round_episodes)
+            env_steps += sum(len(e.obs) for e in round_episodes)
+            successes = sum(e.success for e in round_episodes)
+            observations.extend(e.obs for e in round_episodes)
+            labels.extend(e.labels for e in round_episodes)
+            round_obs = [e.obs for e in round_episodes]
+            round_returns = [e.returns for e in round_episodes]
+            data_obs = np.concatenate(observations)
             if not warm:
                 _set_obs_statistics(vecnorm, data_obs)
             normed = vecnorm.normalize_obs(data_obs)
-            loss = _fit_actor(policy, normed, np.stack(labels), cfg, squash, rng)
+            loss = _fit_actor(policy, normed, np.concatenate(labels), cfg, squash, rng)
             who = "script" if r == 0 and not warm else "policy (sampled)"
             rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
                            "dataset": len(data_obs), "actor_loss": loss})
@@ -274,6 +230,8 @@ def pretrain(
         log(f"  pretrain critic: mse {value_loss:.3f} on {len(value_obs):,} returns")
     finally:
         env.close()
+        if pool is not None:
+            pool.close()
     return PretrainResult(env_steps, episodes, rounds, value_loss, time.perf_counter() - t0)
 
 

@@ -147,6 +147,10 @@ class PretrainSection:
     learning_rate: float = option(1.0e-3, C.positive(), "regression step size")
     log_std: float = option(-1.5, C.number(), "the actor's log std while sampling (and PPO's initial one)")
     value_epochs: int = option(20, C.integer(0), "critic regression epochs")
+    workers: int = option(1, C.integer(1), "processes collecting the episodes. 1: in the training process, one torch "
+                          "generator for the whole stage (as every shipped run). 2+: each episode draws its actions "
+                          "from a generator seeded by its own seed, so any worker count gives the same dataset "
+                          "(not the same as 1); the plain Gaussian policies only (policy.squash env or false)")
     teacher: dict = option({}, C.teacher, "options of the scripted teacher (rs_panda_grasp.scripted.ScriptedGrasp fields), "
                            "e.g. {limit_push: 4.0} for a teacher that keeps the joints out of the limit band")
 
