@@ -18,6 +18,10 @@ Rows, all measured in this one run, on the default stage config (Table 4 hyperpa
   ``torch.compile``; the row says so if it fails, e.g. without a C compiler) and ``sbx`` (SBX's
   JAX SAC, as ``sac.backend: sbx`` trains; needs the ``sbx`` extra, the row says so if missing).
   The SB3 variants are measured here only; training uses ``sb3`` or ``sbx``.
+* with ``--dagger-workers 1 2 ...``, DAgger (``pretrain``) at the recommended base stage's settings
+  (any object on +-11 cm with 2% joint noise, its teacher, the 256-256 policy): env steps/s over two
+  rounds of ``--dagger-episodes`` episodes (the teacher acts, then the policy), regression and worker
+  start-up included, one row per ``pretrain.workers`` (wall-clock; CPU-s counts this process only).
 Every row also shows its rate as a fraction of the env-only rate of the same run (``of env``).
 ``--profile`` prints where a short PPO run spends its time (cProfile), grouped by component.
 """
@@ -212,6 +216,32 @@ def sbx_ppo_rates(n_envs: int, measured: int) -> tuple[tuple[float, float], floa
     return timer.rates(measured), update
 
 
+#: The recommended base stage's DAgger (configs/recommended.yaml), one env per process.
+DAGGER_STAGE = {
+    "env": "PandaGraspAnyObject",
+    "env_options": {"object_xy_range": [0.11, 0.11], "joint_noise": 0.02},
+    "n_envs": 1,
+    "policy": {"pi": [256, 256], "vf": [256, 256], "log_std_init": -1.5, "squash": "env"},
+    "ppo": {"gae_lambda": 0.99},
+    "pretrain": {"rounds": 2, "teacher": {"limit_push": 2.0, "descend_funnel": 4.0}},
+}
+
+
+def dagger_rate(workers: int, episodes: int) -> tuple[float, float]:
+    """Env steps/s of ``pretrain`` (DAgger) at the recommended base stage's settings with ``workers`` processes."""
+    from rs_panda_grasp.training.pretrain import pretrain
+
+    pretrain_options = {**DAGGER_STAGE["pretrain"], "episodes_per_round": episodes, "workers": workers}
+    stage = make_stage({**DAGGER_STAGE, "pretrain": pretrain_options})
+    th.set_num_threads(stage.settings.torch_threads)
+    venv = make_vec_env(stage)
+    model, vecnorm = build_model(stage, venv)
+    with Timer() as timer:
+        result = pretrain(model, vecnorm, stage, log=lambda line: None)
+    venv.close()
+    return timer.rates(result.env_steps)
+
+
 def profile_ppo(n_envs: int, steps: int) -> None:
     """cProfile a short PPO run; print cumulative time of the main components and the top functions."""
     stage = make_stage({"n_envs": n_envs})
@@ -264,6 +294,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="SAC implementations to measure (default: all)")
     parser.add_argument("--ppo-sbx", action="store_true", help="also measure SBX's PPO (JAX; the sbx extra)")
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
+    parser.add_argument("--dagger-workers", type=int, nargs="*", default=[],
+                        help="also measure DAgger with these pretrain.workers (e.g. 1 2)")
+    parser.add_argument("--dagger-episodes", type=int, default=20, help="DAgger episodes per round (two rounds)")
     parser.add_argument("--profile", action="store_true")
     parser.add_argument("--json", help="also write the rows here")
     args = parser.parse_args(argv)
@@ -316,6 +349,9 @@ def main(argv: list[str] | None = None) -> int:
     for n in args.sac_envs:
         for option in args.sac_options:
             report(*sac_rows(option, n, args.sac_steps))
+    for workers in args.dagger_workers:
+        report(f"DAgger, recommended base stage, {workers} worker process{'es' if workers > 1 else ''}",
+               dagger_rate(workers, args.dagger_episodes))
     if args.profile:
         profile_ppo(args.ppo_envs[0] if args.ppo_envs else 8, measured)
     if args.json:

@@ -132,12 +132,14 @@ def _worker(job: tuple[str, str, dict, list[int], bool]) -> list[dict]:
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.gym_env import make_task, split_options
     from rs_panda_grasp.policies import load
+    from rs_panda_grasp.threads import single_blas_thread
 
     policy = load(policy_spec)
     _, warm = split_options(env_options)
     env = make_task(env_name, env_options)
     warm_start = warm if warm.probability > 0.0 else None
-    results = [run_episode(env, policy, s, trace=(trace_first and i == 0), warm_start=warm_start) for i, s in enumerate(seeds)]
+    with single_blas_thread():  # a teacher's (or scripted start's) numbers do not depend on the machine
+        results = [run_episode(env, policy, s, trace=(trace_first and i == 0), warm_start=warm_start) for i, s in enumerate(seeds)]
     env.close()
     return results
 

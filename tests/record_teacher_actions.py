@@ -1,12 +1,13 @@
 """Record the scripted teacher's actions along seeded episodes (run once, before a change to the teacher).
 
-    python tests/record_teacher_actions.py     -> tests/data/teacher_actions.npz
+    OMP_NUM_THREADS=1 python tests/record_teacher_actions.py [OUT]    -> tests/data/teacher_actions.npz
 
 Each teacher of ``TEACHERS`` (the stateful script, and the stateless teachers of
 configs/recommended.yaml's stages, plus the limit-clamped solve) acts for STEPS steps in the
 any-object scene (or the obstacle scene) from a seeded start on R; per step it stores the action.
 ``test_teacher_actions.py`` replays the same episodes with the current teacher and demands the
-same actions bit for bit: a faster teacher is proven to compute what the recorded one did.
+same actions bit for bit, both with one BLAS thread: a faster teacher is proven to compute what
+the recorded one did.
 """
 
 from __future__ import annotations
@@ -52,12 +53,14 @@ def teacher_actions(name: str, seed: int) -> np.ndarray:
     return np.array(actions)
 
 
-def main() -> None:
+def main(path: pathlib.Path = PATH) -> None:
     data = {f"{name}/{seed}": teacher_actions(name, seed) for name, (_, seeds, _, _) in TEACHERS.items() for seed in seeds}
-    PATH.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(PATH, **data)
-    print(f"wrote {PATH} ({len(data)} episodes x {STEPS} steps)")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, **data)
+    print(f"wrote {path} ({len(data)} episodes x {STEPS} steps)")
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else PATH)

@@ -21,6 +21,15 @@ def test_bench_train_rows_and_the_ppo_update_ceiling(tmp_path):
     assert sbx_row.get("error") or (sbx_row["steps_per_s"] > 0 and sbx_row["update_seconds"] > 0.0)
 
 
+def test_bench_train_dagger_rows(tmp_path):
+    out = tmp_path / "rows.json"
+    assert bench_train.main(["--env-steps", "300", "--ppo-envs", "--sac-envs", "--dagger-workers", "1", "2",
+                             "--dagger-episodes", "2", "--json", str(out)]) == 0
+    rows = {r["row"]: r for r in json.loads(out.read_text())}
+    one, two = rows["DAgger, recommended base stage, 1 worker process"], rows["DAgger, recommended base stage, 2 worker processes"]
+    assert one["steps_per_s"] > 0 and two["steps_per_s"] > 0 and one["of_env_only"] > 0
+
+
 def test_bench_gym_path_row_beside_its_own_bound():
     results = bench.run(steps=300, tasks=["PandaGraspCube"], repeats=1)
     assert results["PandaGraspCube (gym path)"] > 0 and results["PandaGraspCube (raw mj_step bound)"] > 0

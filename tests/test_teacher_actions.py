@@ -2,8 +2,12 @@
 
 ``tests/data/teacher_actions.npz`` was recorded by ``tests/record_teacher_actions.py`` before the
 teacher's per-step work was cut (2026-12-16): the same seeded episodes, the teacher acting, must
-give the same actions bit for bit, for every recorded teacher (the stateful script, the stateless
-teachers of configs/recommended.yaml's stages, the limit-clamped and null-space variants).
+give the same actions, for every recorded teacher (the stateful script, the stateless teachers of
+configs/recommended.yaml's stages, the limit-clamped and null-space variants), bit for bit.
+
+Both recording and replay hold numpy's BLAS to one thread (``rs_panda_grasp.threads``, as training
+and evaluation do): OpenBLAS's threaded kernels round the teacher's small solves differently (~1e-14
+a step), which the closed loop amplifies to ~1e-5 within 400 steps. The last test shows that.
 """
 
 from __future__ import annotations
@@ -11,6 +15,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from record_teacher_actions import PATH, TEACHERS, teacher_actions
+from threadpoolctl import threadpool_info, threadpool_limits
+
+from rs_panda_grasp.threads import single_blas_thread
 
 RECORDED = np.load(PATH)
 EPISODES = [(name, seed) for name, (_, seeds, _, _) in TEACHERS.items() for seed in seeds]
@@ -18,7 +25,9 @@ EPISODES = [(name, seed) for name, (_, seeds, _, _) in TEACHERS.items() for seed
 
 @pytest.mark.parametrize(("name", "seed"), EPISODES)
 def test_teacher_reproduces_recorded_actions(name, seed):
-    np.testing.assert_array_equal(teacher_actions(name, seed), RECORDED[f"{name}/{seed}"], err_msg=f"{name} seed {seed}")
+    with single_blas_thread():
+        now = teacher_actions(name, seed)
+    np.testing.assert_array_equal(now, RECORDED[f"{name}/{seed}"], err_msg=f"{name} seed {seed}")
 
 
 def test_recorded_teachers_grasp_and_move_every_joint():
@@ -27,3 +36,15 @@ def test_recorded_teachers_grasp_and_move_every_joint():
         actions = RECORDED[f"{name}/{seed}"]
         assert (actions[:, 7] == 1.0).any(), (name, seed)
         assert (np.ptp(actions[:, :7], axis=0) > 0.01).all(), (name, seed)
+
+
+def test_blas_threads_are_why_the_limit_exists():
+    """With two BLAS threads (where the machine has two cores) the same episode drifts off the recording."""
+    blas = [pool for pool in threadpool_info() if pool["user_api"] == "blas"]
+    if not blas or blas[0]["internal_api"] != "openblas":
+        pytest.skip("the recorded drift is OpenBLAS's")
+    with threadpool_limits(limits=2, user_api="blas"):
+        if max(pool["num_threads"] for pool in threadpool_info() if pool["internal_api"] == "openblas") < 2:
+            pytest.skip("one core: OpenBLAS runs one thread whatever the limit")
+        drifted = [not np.array_equal(teacher_actions(name, seed), RECORDED[f"{name}/{seed}"]) for name, seed in EPISODES[:3]]
+    assert any(drifted)

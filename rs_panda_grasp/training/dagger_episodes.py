@@ -27,6 +27,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.scripted import ScriptedGrasp
+from rs_panda_grasp.threads import single_blas_thread
 
 #: Labels are clipped to this magnitude: atanh(0.97) = 2.1 keeps the squashed mean finite.
 LABEL_CLIP = 0.97
@@ -162,6 +163,7 @@ _WORKER: dict[str, Any] = {}
 
 def _start_worker(task: str, options: Mapping[str, Any], teacher: Mapping[str, Any], hold_rotation: np.ndarray, gamma: float) -> None:
     th.set_num_threads(1)
+    single_blas_thread()  # for the whole worker: the teacher's labels as in one process (rs_panda_grasp/threads.py)
     _WORKER.update(env=GraspGymEnv(task=task, **options), teacher=dict(teacher), hold_rotation=hold_rotation, gamma=gamma)
 
 

@@ -44,6 +44,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv, split_options
 from rs_panda_grasp.scripted import nominal_hand_rotation
+from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training.dagger_episodes import (
     EpisodeWorkers,
     GaussianActor,
@@ -165,8 +166,14 @@ def pretrain(
     """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic.
 
     ``warm``: the model was warm-started (DAgger fine-tuning): the policy acts from round 0 and the
-    observation statistics are kept.
+    observation statistics are kept. Numpy's BLAS runs on one thread meanwhile (rs_panda_grasp/threads.py):
+    the teacher's labels, and so the clone, are then the same on any machine.
     """
+    with single_blas_thread():
+        return _pretrain(model, vecnorm, stage, log, warm)
+
+
+def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Callable[[str], None], warm: bool) -> PretrainResult:
     cfg: PretrainSection = stage.section("pretrain")
     settings = stage.settings
     mode = squash_mode(stage.config["policy"])

@@ -30,6 +30,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 
 from rs_panda_grasp.files import atomic_write_json, atomic_write_text, remove_leftovers
+from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training import models
 from rs_panda_grasp.training.callbacks import (
     Checkpointer,
@@ -66,7 +67,16 @@ def planned_timesteps(stage: Stage) -> int:
 
 
 def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool = True, log: Callable[[str], None] = print) -> dict[str, Any]:
-    """Train the stage to its timesteps (resuming from its latest checkpoint if any), save, evaluate, mark DONE."""
+    """Train the stage to its timesteps (resuming from its latest checkpoint if any), save, evaluate, mark DONE.
+
+    Numpy's BLAS on one thread throughout: the scripted warm starts and DAgger's teacher then compute
+    the same numbers on any machine (rs_panda_grasp/threads.py).
+    """
+    with single_blas_thread():
+        return _run_stage(stage, stage_dir, start, progress, log)
+
+
+def _run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> dict[str, Any]:
     cfg = stage.settings
     th.set_num_threads(cfg.torch_threads)
     stage_dir.mkdir(parents=True, exist_ok=True)
