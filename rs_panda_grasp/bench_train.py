@@ -296,7 +296,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
     parser.add_argument("--dagger-workers", type=int, nargs="*", default=[],
                         help="also measure DAgger with these pretrain.workers (e.g. 1 2)")
-    parser.add_argument("--dagger-episodes", type=int, default=20, help="DAgger episodes per round (two rounds)")
+    parser.add_argument("--dagger-episodes", type=int, default=60,
+                        help="DAgger episodes per round (two rounds; fewer and the workers' start-up dominates)")
     parser.add_argument("--profile", action="store_true")
     parser.add_argument("--json", help="also write the rows here")
     args = parser.parse_args(argv)
