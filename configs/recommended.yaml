@@ -70,7 +70,7 @@ stages:
     # cube on R 192 -> 198; the base trained with it, seeds 0 / 1: nominal cube with noise 99.5% / 98%
     # (was 95% / 94%), cube on R 93% / 89.5% (was 90% / 92%); docs/measurements.md
     # Faster on a new run: add workers: N (DAgger's episodes in N processes; 1.42-1.44x with 2 on this
-    # 2-core machine; a base trained so lifted the 6 cm cube on R 93.5%, within the recipe's spread).
+    # 2-core machine; two bases trained so lifted the 6 cm cube on R 93.5% / 88.5%, docs/measurements.md).
     # The shipped runs used 1 (the default), the one setting that reproduces their DAgger exactly.
     pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
