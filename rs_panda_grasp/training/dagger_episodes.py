@@ -69,6 +69,13 @@ def is_plain_gaussian(policy: Any) -> bool:
             and type(policy)._get_action_dist_from_latent is ActorCriticPolicy._get_action_dist_from_latent)
 
 
+def gaussian_sample(mean: th.Tensor, log_std: th.Tensor, generator: th.Generator | None = None) -> th.Tensor:
+    """SB3's diagonal Gaussian sample (``Normal.rsample``: mean + eps * std, eps from ``normal_``), from ``generator``
+    (None: torch's default one, as SB3 draws)."""
+    std = th.ones_like(mean) * log_std.exp()
+    return mean + th.empty_like(mean).normal_(generator=generator) * std
+
+
 def action_sampler(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
     """``obs -> policy.get_distribution(obs).sample()``, cheaper per call where the policy is SB3's diagonal Gaussian.
 
@@ -84,9 +91,7 @@ def action_sampler(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
 
     def sample(obs: th.Tensor) -> th.Tensor:
         features = policy.extract_features(obs, policy.pi_features_extractor)
-        mean = policy.action_net(policy.mlp_extractor.forward_actor(features))
-        std = th.ones_like(mean) * policy.log_std.exp()
-        return mean + th.empty_like(mean).normal_() * std
+        return gaussian_sample(policy.action_net(policy.mlp_extractor.forward_actor(features)), policy.log_std)
 
     return sample
 
@@ -148,12 +153,7 @@ class GaussianActor:
         net, log_std = parts["net"], parts["log_std"]
 
         def with_generator(generator: th.Generator) -> Callable[[th.Tensor], th.Tensor]:
-            def sample(obs: th.Tensor) -> th.Tensor:
-                mean = net(obs.float())
-                std = th.ones_like(mean) * log_std.exp()
-                return mean + th.empty_like(mean).normal_(generator=generator) * std
-
-            return sample
+            return lambda obs: gaussian_sample(net(obs.float()), log_std, generator)
 
         return with_generator
 
