@@ -284,13 +284,14 @@ def test_dagger_sampler_draws_what_sb3_draws(squash):
     assert not th.equal(ours[0], ours[1])  # it does sample
 
 
-def _pretrained(workers: int, squash: object = "env"):
+def _pretrained(workers: int, squash: object = "env", mean_rounds: int = 0):
     from rs_panda_grasp.training.pretrain import pretrain
 
     stage = make_stage(
         {"env_options": {"horizon": 80, "object_xy_range": [0.02, 0.02]}, "n_envs": 1,
          "ppo": {"rollout_steps": 80, "batch_size": 40}, "policy": {"pi": [32, 32], "vf": [32, 32], "squash": squash},
-         "pretrain": {"rounds": 2, "episodes_per_round": 5, "epochs": 3, "value_epochs": 2, "log_std": -1.0, "workers": workers}}
+         "pretrain": {"rounds": 2, "episodes_per_round": 5, "epochs": 3, "value_epochs": 2, "log_std": -1.0, "workers": workers,
+                      "mean_rounds": mean_rounds}}
     )
     venv = make_vec_env(stage)
     model, vecnorm = build_model(stage, venv)
@@ -325,3 +326,20 @@ def test_dagger_workers_refuse_the_squashed_policy_before_anything_runs(tmp_path
     stage["policy"]["squash"] = "env"
     path.write_text(yaml.safe_dump({"run": "w", "stages": [stage]}))
     assert load_config(path, check_envs=False).stages[0].section("pretrain").workers == 2
+
+
+def test_mean_rounds_let_the_policy_act_without_noise_in_process_and_in_workers_alike(tmp_path):
+    """Round 1 acting by its mean draws nothing, so one process and two workers run the same
+    episodes there (the sampled round 1 above differs between them) and end on the same weights."""
+    from rs_panda_grasp.training.config import load_config
+
+    one, two = _pretrained(1, mean_rounds=1), _pretrained(2, mean_rounds=1)
+    assert [r["actor"] for r in one[0].rounds] == ["untrained policy (deterministic)", "script", "policy (mean)"]
+    assert [r["actor_loss"] for r in one[0].rounds] == [r["actor_loss"] for r in two[0].rounds]
+    assert all(th.equal(a, b) for a, b in zip(one[1], two[1]))
+    sampled = _pretrained(1)
+    assert sampled[0].rounds[2]["actor"] == "policy (sampled)" and sampled[0].rounds[2]["actor_loss"] != one[0].rounds[2]["actor_loss"]
+    path = tmp_path / "mean.yaml"
+    path.write_text(yaml.safe_dump({"run": "m", "stages": [{"name": "base", "timesteps": 100, "pretrain": {"rounds": 2, "mean_rounds": 3}}]}))
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.mean_rounds: more than the stage's 2 rounds"):
+        load_config(path, check_envs=False)

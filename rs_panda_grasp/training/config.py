@@ -247,6 +247,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             fail(f"{where}.ppo.batch_size", "larger than one rollout (n_steps * n_envs)")
         if cfg["pretrain"]["workers"] > 1 and squash_mode(cfg["policy"]) == "atanh":
             fail(f"{where}.pretrain.workers", "more than 1 needs policy.squash env or false (the squashed policy samples through SB3 alone)")
+        if cfg["pretrain"]["mean_rounds"] > cfg["pretrain"]["rounds"]:
+            fail(f"{where}.pretrain.mean_rounds", f"more than the stage's {cfg['pretrain']['rounds']} rounds")
         if _sac_backend(cfg) == "sbx" and cfg["sac"]["target_update_interval"] != 1:
             fail(f"{where}.sac.target_update_interval", "must be 1 with backend sbx (it updates the targets every step)")
         start_stage, start_path = None, None

@@ -96,6 +96,11 @@ def action_sampler(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
     return sample
 
 
+def action_mean(policy: Any) -> Callable[[th.Tensor], th.Tensor]:
+    """``obs -> the distribution's mode``: what a deterministic policy plays (the mean; tanh of it when squashed)."""
+    return lambda obs: policy.get_distribution(obs).mode()
+
+
 def policy_action(sample: Callable[[th.Tensor], th.Tensor], normalize: Callable[[np.ndarray], np.ndarray], mode: str) -> Callable[[np.ndarray], np.ndarray]:
     """The env action of a sampled policy for one observation: squash ``env`` samples pre-tanh u, true samples tanh(u)."""
 
@@ -140,12 +145,13 @@ def collect_episode(env: GraspGymEnv, teacher: Mapping[str, Any], hold_rotation:
 class GaussianActor:
     """The plain Gaussian policy's actor alone (features, policy net, mean, log std), to send to workers."""
 
-    def __init__(self, policy: Any, mode: str) -> None:
+    def __init__(self, policy: Any, mode: str, deterministic: bool = False) -> None:
         net = th.nn.Sequential(policy.pi_features_extractor, policy.mlp_extractor.policy_net, policy.action_net)
         buffer = io.BytesIO()
         th.save({"net": net, "log_std": policy.log_std.detach().clone()}, buffer)
         self.state = buffer.getvalue()
         self.mode = mode
+        self.deterministic = deterministic
 
     def samplers(self) -> Callable[[th.Generator], Callable[[th.Tensor], th.Tensor]]:
         """Loads the actor once; returns ``generator -> sampler`` (one generator per episode)."""
@@ -153,6 +159,8 @@ class GaussianActor:
         net, log_std = parts["net"], parts["log_std"]
 
         def with_generator(generator: th.Generator) -> Callable[[th.Tensor], th.Tensor]:
+            if self.deterministic:
+                return lambda obs: net(obs.float())
             return lambda obs: gaussian_sample(net(obs.float()), log_std, generator)
 
         return with_generator

@@ -49,6 +49,7 @@ from rs_panda_grasp.training.dagger_episodes import (
     EpisodeWorkers,
     GaussianActor,
     Normalizer,
+    action_mean,
     action_sampler,
     collect_episode,
     policy_action,
@@ -203,17 +204,18 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
         log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
         # the grip site's rotation at q0 depends on the arm's joints alone: any reset state gives the same
         nominal = nominal_hand_rotation(env.env)
-        sample_action = action_sampler(policy)
+        sample_action, mean_action = action_sampler(policy), action_mean(policy)
         if cfg.workers > 1:
             pool = EpisodeWorkers(cfg.workers, settings.env, options, cfg.teacher, nominal, gamma)
         for r in range(cfg.rounds):
             policy_acts = not (r == 0 and not warm)
+            by_mean = policy_acts and r >= cfg.rounds - cfg.mean_rounds
             seeds = [SEED_BASE + 100_000 * seed + episodes + i for i in range(cfg.episodes_per_round)]
             normalize = Normalizer.of(vecnorm)
             if pool is not None:
-                round_episodes = pool.collect(seeds, GaussianActor(policy, mode) if policy_acts else None, normalize)
+                round_episodes = pool.collect(seeds, GaussianActor(policy, mode, by_mean) if policy_acts else None, normalize)
             else:
-                act = policy_action(sample_action, normalize, mode) if policy_acts else None
+                act = policy_action(mean_action if by_mean else sample_action, normalize, mode) if policy_acts else None
                 round_episodes = [collect_episode(env, cfg.teacher, nominal, act, s, gamma) for s in seeds]
             episodes += len(round_episodes)
             env_steps += sum(len(e.obs) for e in round_episodes)
@@ -227,7 +229,7 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
                 _set_obs_statistics(vecnorm, data_obs)
             normed = vecnorm.normalize_obs(data_obs)
             loss = _fit_actor(policy, normed, np.concatenate(labels), cfg, squash, rng)
-            who = "script" if r == 0 and not warm else "policy (sampled)"
+            who = "script" if not policy_acts else ("policy (mean)" if by_mean else "policy (sampled)")
             rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
                            "dataset": len(data_obs), "actor_loss": loss})
             log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}, dataset {len(data_obs):,}, actor mse {loss:.4f}")

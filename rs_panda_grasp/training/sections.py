@@ -146,6 +146,9 @@ class PretrainSection:
     batch_size: int = option(2048, C.integer(1), "regression minibatch size")
     learning_rate: float = option(1.0e-3, C.positive(), "regression step size")
     log_std: float = option(-1.5, C.number(), "the actor's log std while sampling (and PPO's initial one)")
+    mean_rounds: int = option(0, C.integer(0), "the last N rounds the policy acts with its mean (as evaluation "
+                              "runs it) instead of sampling, so DAgger labels the states the deterministic policy "
+                              "visits, among them those it stalls in, which the sampling noise moves it out of")
     value_epochs: int = option(20, C.integer(0), "critic regression epochs")
     workers: int = option(1, C.integer(1), "processes collecting the episodes. 1: in the training process, one torch "
                           "generator for the whole stage (as every shipped run). 2+: each episode draws its actions "
