@@ -13,7 +13,10 @@ normalisation. Reported (and written as JSON):
 * mean |qddot| over arm joints and steps, and torque smoothness: mean |tau_t - tau_{t-1}|
   of the commanded arm torques between policy steps, N m (Figs. 8-9);
 * steps with an obstacle collision, episodes with any;
-* time to first lift: seconds from the start to the first successful step (successful episodes).
+* time to first lift: seconds from the start to the first successful step (successful episodes);
+* how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or
+  lifted above the success height without both finger pads on the object (a tilted grasp held by a
+  finger's body: the paper's success, as robosuite's grasp check, counts the pads).
 
 Episode ``i`` uses seed ``seed + i`` whatever the number of workers, so results reproduce.
 """
@@ -72,6 +75,19 @@ def distinct_episodes(episodes: list[dict]) -> list[dict]:
     return list(seen.values())
 
 
+#: The kinds :func:`failure_kind` tells apart, in the order the summary lists them.
+FAILURE_KINDS = ("never_grasped", "grasped_not_lifted", "lifted_without_both_pads")
+
+
+def failure_kind(success: bool, ever_grasped: bool, max_object_height: float, lift_height: float) -> str | None:
+    """Why an episode failed (None if it succeeded): what a user reads first when a success rate falls short."""
+    if success:
+        return None
+    if max_object_height > lift_height:
+        return "lifted_without_both_pads"
+    return "grasped_not_lifted" if ever_grasped else "never_grasped"
+
+
 def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) -> dict[str, Any]:
     """One evaluation episode (:func:`rs_panda_grasp.rollout.run_episode`); returns its metrics (and traces if asked).
 
@@ -79,7 +95,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
     """
     start = []
     per_joint = np.zeros(ARM_DOF)
-    sums = {"qacc": 0.0, "dtau": 0.0, "near_limit": 0, "collision": 0}
+    sums = {"qacc": 0.0, "dtau": 0.0, "near_limit": 0, "collision": 0, "grasped": False, "max_height": -math.inf}
     prev_tau: list[np.ndarray] = []
     qvel_trace, tau_trace = [], []
 
@@ -98,6 +114,8 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         sums["near_limit"] += int(bool(np.any(info["joints_near_limit"])))
         per_joint[:] += info["joints_near_limit"]
         sums["collision"] += int(info["collision"])
+        sums["grasped"] = sums["grasped"] or info["grasped"]
+        sums["max_height"] = max(sums["max_height"], info["object_height"])
         if trace:
             qvel_trace.append(step.obs[_JOINT_VEL].copy())
             tau_trace.append(tau)
@@ -118,6 +136,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         "torque_smoothness": sums["dtau"] / max(1, steps - 1),
         "collision_steps": sums["collision"],
         "time_to_first_lift": None if first is None else (first + 1) * env.control_timestep,
+        "failure": failure_kind(episode.success, sums["grasped"], sums["max_height"], env.lift_height),
     }
     if trace:
         out["trace"] = {"joint_velocity": np.array(qvel_trace), "torque": np.array(tau_trace)}
@@ -173,6 +192,7 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         "collision_steps": int(sum(e["collision_steps"] for e in episodes)),
         "episodes_with_collision": int(sum(e["collision_steps"] > 0 for e in episodes)),
         "time_to_first_lift_mean_s": float(np.mean(lifts)) if lifts else None,
+        "failures": {kind: sum(e.get("failure") == kind for e in episodes) for kind in FAILURE_KINDS},
     }
 
 
@@ -249,6 +269,13 @@ def _success_line(result: dict) -> str:
     return line
 
 
+def _failure_lines(result: dict) -> list[str]:
+    counts = result.get("failures") or {}
+    if not any(counts.values()):
+        return []
+    return ["  failures           " + ", ".join(f"{kind.replace('_', ' ')} {n}" for kind, n in counts.items() if n)]
+
+
 def _format(result: dict) -> str:
     lo, hi = result["success_rate_ci95"]
     lift = result["time_to_first_lift_mean_s"]
@@ -264,6 +291,7 @@ def _format(result: dict) -> str:
             f"  torque smoothness  {result['torque_smoothness']:.4f} N m per step",
             f"  collisions         {result['collision_steps']} steps, {result['episodes_with_collision']} episodes",
             f"  first lift         {'-' if lift is None else f'{lift:.2f} s'}",
+            *_failure_lines(result),
             f"  ({result['wall_seconds']:.1f} s on {result['workers']} worker(s))",
         ]
     )

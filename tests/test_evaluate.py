@@ -56,6 +56,24 @@ def test_summarise_aggregates():
     assert s["joint_limit_step_percent"] == pytest.approx(25.0)
     assert s["joint_limit_step_percent_per_joint"][0] == pytest.approx(25.0)
     assert s["episodes_with_collision"] == 1 and s["time_to_first_lift_mean_s"] == 1.0
+    assert s["failures"] == {"never_grasped": 0, "grasped_not_lifted": 0, "lifted_without_both_pads": 0}  # none recorded
+
+
+def test_failures_are_told_apart_and_counted():
+    from rs_panda_grasp.evaluate import failure_kind
+
+    assert failure_kind(True, True, 0.2, 0.1) is None
+    assert failure_kind(False, False, 0.004, 0.1) == "never_grasped"
+    assert failure_kind(False, True, 0.05, 0.1) == "grasped_not_lifted"
+    assert failure_kind(False, False, 0.4, 0.1) == "lifted_without_both_pads"  # held by a finger's body, flung, ...
+    result = evaluate("zero", "PandaGraspCube", {"horizon": 30, "object_xy_range": [0.02, 0.02]}, episodes=2, seed=5, workers=1)
+    assert [e["failure"] for e in result["per_episode"]] == ["never_grasped"] * 2
+    assert result["failures"] == {"never_grasped": 2, "grasped_not_lifted": 0, "lifted_without_both_pads": 0}
+    from rs_panda_grasp.evaluate import _format
+
+    assert "  failures           never grasped 2" in _format(result).splitlines()
+    scripted = evaluate("scripted", "PandaGraspCube", {"horizon": 600}, episodes=1, seed=5, workers=1)
+    assert scripted["successes"] == 1 and scripted["per_episode"][0]["failure"] is None and not any(scripted["failures"].values())
 
 
 def test_bad_checkpoint_is_a_clear_error(tmp_path, capsys):
