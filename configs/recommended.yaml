@@ -72,6 +72,9 @@ stages:
     # Faster on a new run: add workers: N (DAgger's episodes in N processes; 1.42-1.44x with 2 on this
     # 2-core machine; two bases trained so lifted the 6 cm cube on R 93.5% / 88.5%, docs/measurements.md).
     # The shipped runs used 1 (the default), the one setting that reproduces their DAgger exactly.
+    # More reliable on a new run: mean_rounds: 2 with workers: 2 (configs/recommended_mean_rounds.yaml): four
+    # paired training seeds, 6 cm cube on R 92.1% -> 96.75%, nominal cube with noise 94.9% -> 98.6% (800
+    # episodes each; docs/measurements.md). This chain's runs were trained without it.
     pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
