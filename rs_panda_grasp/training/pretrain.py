@@ -9,7 +9,11 @@ How (Ross et al. 2011, DAgger, with DART-style noise injection):
   round 0      the script acts; every visited state is labelled with the script's action;
   rounds 1..   the current policy acts, *sampling* with the stage's exploration noise (the noise
                PPO will use), while a shadow script labels the states it visits with what it would
-               do; the dataset grows and the actor is refit on all of it.
+               do; the dataset grows and the actor is refit on all of it;
+  last rounds  with ``mean_rounds: N``, the last N rounds the policy acts by its mean, as it is
+               evaluated: the sampling noise moves it out of the states where the deterministic
+               policy stalls, so only these rounds label them (docs/measurements.md: over four
+               paired training seeds the 6 cm cube on R went from 92.1% to 96.75%).
 From a warm start (``start_from`` with ``pretrain.rounds`` > 0: DAgger fine-tuning) every round
 is the policy's: it already grasps, so its own states are the ones to label; the observation
 statistics stay those it was trained with, and the dataset holds this stage's labels only. Why:
