@@ -9,6 +9,7 @@ import json
 import math
 import os
 import pickle
+import re
 import signal
 import subprocess
 import sys
@@ -23,7 +24,7 @@ from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.save_util import load_from_zip_file
 
 import rs_panda_grasp.training.models as train_module
-from rs_panda_grasp.config import load_config, make_stage
+from rs_panda_grasp.config import ConfigError, load_config, make_stage
 from rs_panda_grasp.curriculum import main
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.train import (
@@ -468,6 +469,56 @@ def test_select_best_hands_on_the_best_scored_checkpoint(tmp_path):
     next_stage = yaml.safe_load((runs / "pick" / "next" / "stage.yaml").read_text())
     assert next_stage["start_from"] == "base"
     assert json.loads((stage / "eval.json").read_text())["num_timesteps"] == chosen_model.num_timesteps
+
+
+def test_selection_scores_on_its_own_task_and_episode_count(tmp_path, monkeypatch):
+    """select: best with a selection section scores every candidate on that task (its env_options
+    merged over the stage's) for that many episodes, and says so in selection.json."""
+    from rs_panda_grasp.training import selection as selection_module
+
+    calls = []
+    real = selection_module.evaluate_model
+
+    def recording(model, vecnorm, stage_config, episodes, seed):
+        calls.append((stage_config["env"], dict(stage_config["env_options"]), episodes))
+        return real(model, vecnorm, stage_config, episodes, seed)
+
+    monkeypatch.setattr(selection_module, "evaluate_model", recording)
+    scored_options = {"object_xy_range": [0.03, 0.03], "joint_noise": 0.01}
+    config = {
+        "run": "pick",
+        "defaults": {**TINY["defaults"], "select": "best",
+                     "selection": {"env": "PandaGraspSmallCube", "env_options": scored_options, "episodes": 3}},
+        "stages": [{"name": "base", "timesteps": 200}],
+    }
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    selection = json.loads((runs / "pick" / "base" / "selection.json").read_text())
+    assert len(calls) == len(selection["candidates"]) >= 2
+    for env, options, episodes in calls:
+        assert (env, episodes) == ("PandaGraspSmallCube", 3)
+        assert {k: options[k] for k in scored_options} == scored_options
+        assert options["horizon"] == 50  # the stage's own options carry over
+    assert selection["episodes"] == 3 and selection["env"] == "PandaGraspSmallCube"
+    assert selection["env_options"]["object_xy_range"] == [0.03, 0.03]
+    # the stage's own evaluation (eval.json) stays on the stage's task and eval_episodes
+    assert json.loads((runs / "pick" / "base" / "eval.json").read_text())["episodes"] == TINY["defaults"]["eval_episodes"]
+
+
+def test_selection_section_is_checked_before_anything_runs(tmp_path):
+    base = {"run": "bad", "defaults": dict(TINY["defaults"]), "stages": [{"name": "base", "timesteps": 100}]}
+    cases = {
+        "stages[0].selection: used only with select: best": {"selection": {"episodes": 50}},
+        "stages[0].selection.env: unknown env 'PandaGraspCub'": {"select": "best", "selection": {"env": "PandaGraspCub"}},
+        "stages[0].selection.env_options: PandaGraspCube: unknown option(s) 'object_xy_rang'":
+            {"select": "best", "selection": {"env_options": {"object_xy_rang": [0.1, 0.1]}}},
+        "stages[0].selection.episodes": {"select": "best", "selection": {"episodes": 0}},
+    }
+    for message, stage in cases.items():
+        config = {**base, "stages": [{**base["stages"][0], **stage}]}
+        with pytest.raises(ConfigError, match=re.escape(message)):
+            load_config(write_config(tmp_path, config))
+    assert not (tmp_path / "runs").exists()
 
 
 def test_selection_ranks_a_collision_below_a_clean_lift():

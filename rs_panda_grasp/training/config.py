@@ -50,6 +50,7 @@ from rs_panda_grasp.training.sections import (
     PPOSection,
     PretrainSection,
     SACSection,
+    SelectionSection,
     StageSection,
     defaults,
     schema,
@@ -62,6 +63,7 @@ SAC_DEFAULTS = defaults(SACSection)
 POLICY_DEFAULTS = defaults(PolicySection)
 NORMALIZE_DEFAULTS = defaults(NormalizeSection)
 PRETRAIN_DEFAULTS = defaults(PretrainSection)
+SELECTION_DEFAULTS = defaults(SelectionSection)
 STAGE_DEFAULTS = defaults(StageSection)
 NESTED_SCHEMAS = {key: schema(section) for key, section in SECTIONS.items()}
 STAGE_SCHEMA = schema(StageSection)
@@ -72,8 +74,8 @@ _teacher_problem = C.teacher  # pretrain.teacher: a mapping of ScriptedGrasp opt
 __all__ = [
     "ACTIVATIONS", "ALGOS", "CONFIGS_DIR", "NESTED_SCHEMAS", "NORMALIZE_DEFAULTS", "PAPER_ROLLOUT_STEPS",
     "POLICY_DEFAULTS", "PPO_DEFAULTS", "PRETRAIN_DEFAULTS", "SAC_DEFAULTS", "SELECTIONS", "STAGE_DEFAULTS",
-    "STAGE_SCHEMA", "VEC_ENVS", "ConfigError", "Curriculum", "Stage", "deep_merge", "load_config",
-    "make_stage", "shipped_configs", "stage_yaml",
+    "SELECTION_DEFAULTS", "STAGE_SCHEMA", "VEC_ENVS", "ConfigError", "Curriculum", "Stage", "deep_merge",
+    "load_config", "make_stage", "selection_task", "shipped_configs", "stage_yaml",
 ]
 
 
@@ -169,6 +171,14 @@ def _check_env_options(env: str, options: Mapping[str, Any]) -> str | None:
     return None
 
 
+def selection_task(stage_config: Mapping[str, Any]) -> dict[str, Any]:
+    """The stage's resolved config with the task ``select: best`` scores on: the selection section's
+    env (or the stage's) and its env_options merged over the stage's."""
+    selection = stage_config["selection"]
+    return {**stage_config, "env": selection["env"] or stage_config["env"],
+            "env_options": deep_merge(stage_config["env_options"], selection["env_options"])}
+
+
 def _resolve(defaults: Mapping[str, Any], stage_raw: Mapping[str, Any], where: str, fail: Callable[[str, str], None]) -> dict[str, Any]:
     """Built-in defaults, then the file's defaults, then the stage; keys in schema order (as in stage.yaml)."""
     merged = deep_merge(deep_merge(STAGE_DEFAULTS, defaults), stage_raw)
@@ -243,6 +253,15 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 if problem:
                     fail(f"{where}.env_options", problem)
                 checked_envs.add(key)
+        if cfg["selection"] != SELECTION_DEFAULTS and cfg["select"] != "best":
+            fail(f"{where}.selection", f"used only with select: best (this stage selects {cfg['select']!r})")
+        if check_envs and cfg["selection"] != SELECTION_DEFAULTS:
+            scored = selection_task(cfg)
+            if scored["env"] not in tasks:
+                fail(f"{where}.selection.env", f"unknown env {scored['env']!r}; registered tasks: {', '.join(sorted(tasks))}")
+            problem = _check_env_options(scored["env"], scored["env_options"])
+            if problem:
+                fail(f"{where}.selection.env_options", problem)
         if cfg["algo"] == "ppo" and cfg["ppo"]["batch_size"] > Stage(i, cfg, None, None).n_steps() * cfg["n_envs"]:
             fail(f"{where}.ppo.batch_size", "larger than one rollout (n_steps * n_envs)")
         if cfg["pretrain"]["workers"] > 1 and squash_mode(cfg["policy"]) == "atanh":

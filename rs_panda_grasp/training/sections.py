@@ -158,6 +158,19 @@ class PretrainSection:
                            "e.g. {limit_push: 4.0} for a teacher that keeps the joints out of the limit band")
 
 
+@dataclass(frozen=True)
+class SelectionSection:
+    """Where ``select: best`` scores each checkpoint (training/selection.py). By default on the stage's
+    own task for ``eval_episodes`` episodes; a harder task and more episodes tell candidates apart
+    (measured: 30 episodes of the any-object scene scored most of a base's checkpoints 30/30, while
+    on the 6 cm cube over R the same checkpoints ranged 84-98 of 100; docs/measurements.md)."""
+
+    episodes: int | None = option(None, C.optional(C.integer(1)), "null: eval_episodes | deterministic episodes per candidate")
+    env: str | None = option(None, C.optional(C.string), "null: the stage's env | the task to score on")
+    env_options: dict = option({}, C.mapping, "task options merged over the stage's env_options, "
+                               "e.g. {object_xy_range: [0.08, 0.08]}")
+
+
 #: Nested sections of a stage, by key.
 SECTIONS: dict[str, type] = {
     "ppo": PPOSection,
@@ -165,6 +178,7 @@ SECTIONS: dict[str, type] = {
     "policy": PolicySection,
     "normalize": NormalizeSection,
     "pretrain": PretrainSection,
+    "selection": SelectionSection,
 }
 
 
@@ -199,6 +213,7 @@ class StageSection:
     policy: dict = option(defaults(PolicySection), C.mapping, "networks and distribution (PolicySection)")
     normalize: dict = option(defaults(NormalizeSection), C.mapping, "observation/reward normalisation (NormalizeSection)")
     pretrain: dict = option(defaults(PretrainSection), C.mapping, "clone the scripted grasp before PPO (PretrainSection)")
+    selection: dict = option(defaults(SelectionSection), C.mapping, "how select: best scores checkpoints (SelectionSection)")
 
 
 def squash_mode(policy: dict[str, Any]) -> str:

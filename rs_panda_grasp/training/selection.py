@@ -13,7 +13,7 @@ from pathlib import Path
 
 from rs_panda_grasp.files import atomic_dir, atomic_write_json
 from rs_panda_grasp.training.checkpoints import load_policy, step_checkpoints
-from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.config import Stage, selection_task
 from rs_panda_grasp.training.evaluation import SELECTION_SEED_OFFSET, evaluate_model
 
 
@@ -32,15 +32,21 @@ def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = prin
     2.25M and 2.75M steps, none at 2.5M and 3.0M), so the stage hands on its best evaluated weights
     rather than its last. Score (:func:`selection_key`): successes without an obstacle collision,
     then success rate, then mean return; on a tie the later checkpoint. Every score goes to
-    ``selection.json``.
+    ``selection.json``, with the task they were scored on.
+
+    The task and episode count are the stage's ``selection`` section's (SelectionSection: by default
+    the stage's own task for ``eval_episodes`` episodes).
     """
     cfg = stage.settings
     candidates = [*step_checkpoints(stage_dir), stage_dir / "last"]
-    episodes = max(cfg.eval_episodes, 1)
+    episodes = stage.config["selection"]["episodes"] or max(cfg.eval_episodes, 1)
+    scored_on = selection_task(stage.config)
+    if stage.config["selection"]["env"] or stage.config["selection"]["env_options"]:
+        log(f"  selection: {episodes} episodes a candidate on {scored_on['env']} with {stage.config['selection']['env_options']}")
     scores = []
     for path in candidates:
         model, vecnorm, _ = load_policy(path, device=cfg.device)
-        result = evaluate_model(model, vecnorm, stage.config, episodes, seed=cfg.seed + SELECTION_SEED_OFFSET)
+        result = evaluate_model(model, vecnorm, scored_on, episodes, seed=cfg.seed + SELECTION_SEED_OFFSET)
         scores.append(
             {"checkpoint": str(path.relative_to(stage_dir)), "num_timesteps": int(model.num_timesteps),
              "success_rate": result["success_rate"], "clean_success_rate": result["clean_success_rate"],
@@ -51,6 +57,8 @@ def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = prin
     best = max(range(len(scores)), key=lambda i: (*selection_key(scores[i]), i))
     chosen = candidates[best]
     atomic_dir(stage_dir / "final", lambda tmp: shutil.copytree(chosen, tmp, dirs_exist_ok=True))
-    atomic_write_json(stage_dir / "selection.json", {"episodes": episodes, "chosen": scores[best]["checkpoint"], "candidates": scores})
+    atomic_write_json(stage_dir / "selection.json", {"episodes": episodes, "env": scored_on["env"],
+                                                     "env_options": scored_on["env_options"],
+                                                     "chosen": scores[best]["checkpoint"], "candidates": scores})
     log(f"  selected {scores[best]['checkpoint']} ({scores[best]['num_timesteps']:,} steps) as final/")
     return chosen
