@@ -39,6 +39,9 @@ stages:
     # Faster on a new run: add workers: N (DAgger's episodes in N processes; 1.42-1.44x with 2 on this
     # 2-core machine; two bases trained so lifted the 6 cm cube on R 93.5% / 88.5%, docs/measurements.md).
     # The shipped runs used 1 (the default), the one setting that reproduces their DAgger exactly.
+    # Not levers here (docs/measurements.md, seventh session): 1.2M PPO steps (6 cm cube on R, seeds 0-3,
+    # 195 / 194 / 185 / 189 of 200 against 190 / 189 / 199 / 196 at 300k); choosing the checkpoint on 100
+    # episodes of the 6 cm cube on R (selection section): seed 0's pick lifted the nominal cube with noise 94%.
     pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 2, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
