@@ -161,9 +161,10 @@ class PretrainSection:
 @dataclass(frozen=True)
 class SelectionSection:
     """Where ``select: best`` scores each checkpoint (training/selection.py). By default on the stage's
-    own task for ``eval_episodes`` episodes; a harder task and more episodes tell candidates apart
-    (measured: 30 episodes of the any-object scene scored most of a base's checkpoints 30/30, while
-    on the 6 cm cube over R the same checkpoints ranged 84-98 of 100; docs/measurements.md)."""
+    own task for ``eval_episodes`` episodes; a harder task and more episodes tell bad candidates
+    from good (measured: 30 episodes of the any-object scene scored most of a base's checkpoints
+    30/30, while on the 6 cm cube over R the same checkpoints ranged 84-98 of 100), though 100
+    episodes cannot rank the good ones among themselves (docs/measurements.md)."""
 
     episodes: int | None = option(None, C.optional(C.integer(1)), "null: eval_episodes | deterministic episodes per candidate")
     env: str | None = option(None, C.optional(C.string), "null: the stage's env | the task to score on")
