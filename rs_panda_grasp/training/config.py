@@ -120,7 +120,7 @@ class Stage:
         return StageSection(**self.config)
 
     def section(self, key: str) -> Any:
-        """A nested section (ppo, sac, policy, normalize, pretrain) as its typed dataclass."""
+        """A nested section (ppo, sac, policy, normalize, pretrain, selection) as its typed dataclass."""
         return SECTIONS[key](**self.config[key])
 
     def n_steps(self) -> int:
@@ -228,6 +228,18 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
 
     tasks = _registered_tasks() if check_envs else {}
     checked_envs: set[str] = set()
+
+    def check_task(prefix: str, env: str, options: Mapping[str, Any]) -> None:
+        """``prefix``env is a registered task that builds with these options (each pair built once)."""
+        if env not in tasks:
+            fail(f"{prefix}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}")
+        key = repr((env, sorted(options.items(), key=lambda kv: kv[0])))
+        if key not in checked_envs:
+            problem = _check_env_options(env, options)
+            if problem:
+                fail(f"{prefix}env_options", problem)
+            checked_envs.add(key)
+
     stages: list[Stage] = []
     for i, stage_raw in enumerate(stages_raw):
         where = f"stages[{i}]"
@@ -245,23 +257,12 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
         if cfg["timesteps"] is None:
             fail(f"{where}.timesteps", "missing")
         if check_envs:
-            if cfg["env"] not in tasks:
-                fail(f"{where}.env", f"unknown env {cfg['env']!r}; registered tasks: {', '.join(sorted(tasks))}")
-            key = repr((cfg["env"], sorted(cfg["env_options"].items(), key=lambda kv: kv[0])))
-            if key not in checked_envs:
-                problem = _check_env_options(cfg["env"], cfg["env_options"])
-                if problem:
-                    fail(f"{where}.env_options", problem)
-                checked_envs.add(key)
+            check_task(f"{where}.", cfg["env"], cfg["env_options"])
         if cfg["selection"] != SELECTION_DEFAULTS and cfg["select"] != "best":
             fail(f"{where}.selection", f"used only with select: best (this stage selects {cfg['select']!r})")
         if check_envs and cfg["selection"] != SELECTION_DEFAULTS:
             scored = selection_task(cfg)
-            if scored["env"] not in tasks:
-                fail(f"{where}.selection.env", f"unknown env {scored['env']!r}; registered tasks: {', '.join(sorted(tasks))}")
-            problem = _check_env_options(scored["env"], scored["env_options"])
-            if problem:
-                fail(f"{where}.selection.env_options", problem)
+            check_task(f"{where}.selection.", scored["env"], scored["env_options"])
         if cfg["algo"] == "ppo" and cfg["ppo"]["batch_size"] > Stage(i, cfg, None, None).n_steps() * cfg["n_envs"]:
             fail(f"{where}.ppo.batch_size", "larger than one rollout (n_steps * n_envs)")
         if cfg["pretrain"]["workers"] > 1 and squash_mode(cfg["policy"]) == "atanh":

@@ -39,10 +39,11 @@ def select_best(stage: Stage, stage_dir: Path, log: Callable[[str], None] = prin
     """
     cfg = stage.settings
     candidates = [*step_checkpoints(stage_dir), stage_dir / "last"]
-    episodes = stage.config["selection"]["episodes"] or max(cfg.eval_episodes, 1)
+    section = stage.section("selection")
+    episodes = section.episodes or max(cfg.eval_episodes, 1)
     scored_on = selection_task(stage.config)
-    if stage.config["selection"]["env"] or stage.config["selection"]["env_options"]:
-        log(f"  selection: {episodes} episodes a candidate on {scored_on['env']} with {stage.config['selection']['env_options']}")
+    if section.env or section.env_options:
+        log(f"  selection: {episodes} episodes a candidate on {scored_on['env']} with {section.env_options}")
     scores = []
     for path in candidates:
         model, vecnorm, _ = load_policy(path, device=cfg.device)
