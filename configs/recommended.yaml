@@ -72,10 +72,18 @@ stages:
     # Faster on a new run: add workers: N (DAgger's episodes in N processes; 1.42-1.44x with 2 on this
     # 2-core machine; two bases trained so lifted the 6 cm cube on R 93.5% / 88.5%, docs/measurements.md).
     # The shipped runs used 1 (the default), the one setting that reproduces their DAgger exactly.
-    # More reliable on a new run: mean_rounds: 2 with workers: 2 (configs/recommended_mean_rounds.yaml): four
-    # paired training seeds, 6 cm cube on R 92.1% -> 96.75%, nominal cube with noise 94.9% -> 98.6% (800
-    # episodes each; docs/measurements.md). This chain's runs were trained without it.
-    pretrain: {rounds: 8, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
+    # mean_rounds 4: the last 4 of the 8 DAgger rounds the policy acts by its mean (as evaluation runs it),
+    # so DAgger labels the states the deterministic policy visits, among them those it stalls in.
+    # 200 episodes from q0 (seeds 424242-424441), training seeds 0 / 1, 6 cm cube on R and nominal cube
+    # with 2% noise: no mean rounds 93.5% 88.5% / 99.5% 94%; mean_rounds 2 95% 94.5% / 96.5% 99% (seeds 2, 3:
+    # 99.5% 98% / 100% 99%); mean_rounds 4 95.5% 97.5% / 98% 99% (docs/measurements.md).
+    # workers 2: DAgger's episodes in 2 processes (1.42-1.44x on 2 cores), each episode's noise from its
+    # own seed, so the dataset does not depend on the worker count.
+    # Not levers (docs/measurements.md): 1.2M PPO steps (6 cm cube on R, mean_rounds 2, seeds 0-3: 195 /
+    # 194 / 185 / 189 of 200 against 190 / 189 / 199 / 196 at 300k); choosing the checkpoint on 100
+    # episodes of the 6 cm cube on R (selection section); a sampling std of 0.1 instead of 0.22 (log_std
+    # -2.3; seeds 0 / 1: 95% 94% / 98% 99%).
+    pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 4, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
   - name: redundancy

@@ -5,7 +5,8 @@
 # rounds, episode for episode), 200 episodes from q0 (seeds 424242-424441): the 6 cm cube on R 95% / 94.5% /
 # 99.5% / 98% against 93.5% / 88.5% / 94.5% / 92%; the nominal cube with 2% joint noise 96.5% / 99% / 100% /
 # 99% against 99.5% / 94% / 99% / 87%. Only its base stages are trained here (runs/recommended_mean_rounds/,
-# seeds 1-3 under seed_N/); configs/recommended.yaml stays the config of the shipped chain.
+# seeds 1-3 under seed_N/). configs/recommended.yaml now uses mean_rounds: 4 (its last 4 rounds), which met
+# every base target on training seeds 0 and 1 where this config's 2 rounds missed one each (docs/measurements.md).
 #   python -m rs_panda_grasp.curriculum configs/recommended_mean_rounds.yaml --stages base [--seed N]
 # Everything else is configs/recommended.yaml's (its header gives each departure from the paper).
 run: recommended_mean_rounds

@@ -46,5 +46,11 @@ pretrain:
   batch_size: 2048
   learning_rate: 0.001
   log_std: -1.5
+  mean_rounds: 0
   value_epochs: 20
+  workers: 1
   teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}
+selection:
+  episodes: null
+  env: null
+  env_options: {}

@@ -46,7 +46,13 @@ pretrain:
   batch_size: 2048
   learning_rate: 0.001
   log_std: -1.5
+  mean_rounds: 0
   value_epochs: 20
+  workers: 1
   teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03,
     descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0,
     lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+selection:
+  episodes: null
+  env: null
+  env_options: {}
