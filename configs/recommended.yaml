@@ -76,7 +76,10 @@ stages:
     # so DAgger labels the states the deterministic policy visits, among them those it stalls in.
     # 200 episodes from q0 (seeds 424242-424441), training seeds 0 / 1, 6 cm cube on R and nominal cube
     # with 2% noise: no mean rounds 93.5% 88.5% / 99.5% 94%; mean_rounds 2 95% 94.5% / 96.5% 99% (seeds 2, 3:
-    # 99.5% 98% / 100% 99%); mean_rounds 4 95.5% 97.5% / 98% 99% (docs/measurements.md).
+    # 99.5% 98% / 100% 99%); mean_rounds 4 95.5% 97.5% / 98% 99% (seeds 2, 3: 97% 95% / 98% 93.5%).
+    # Over the four seeds 4 rounds are not better than 2 (cube on R 96.25% vs 96.75%, nominal cube 97.1% vs
+    # 98.6%); three of four runs meet every base target with 4, two with 2. Kept at 4: the shipped chain
+    # was trained with it (docs/measurements.md).
     # workers 2: DAgger's episodes in 2 processes (1.42-1.44x on 2 cores), each episode's noise from its
     # own seed, so the dataset does not depend on the worker count.
     # Not levers (docs/measurements.md): 1.2M PPO steps (6 cm cube on R, mean_rounds 2, seeds 0-3: 195 /

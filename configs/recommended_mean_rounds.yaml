@@ -6,7 +6,8 @@
 # 99.5% / 98% against 93.5% / 88.5% / 94.5% / 92%; the nominal cube with 2% joint noise 96.5% / 99% / 100% /
 # 99% against 99.5% / 94% / 99% / 87%. Only its base stages are trained here (runs/recommended_mean_rounds/,
 # seeds 1-3 under seed_N/). configs/recommended.yaml now uses mean_rounds: 4 (its last 4 rounds), which met
-# every base target on training seeds 0 and 1 where this config's 2 rounds missed one each (docs/measurements.md).
+# every base target on training seeds 0 and 1 where this config's 2 rounds missed one each; over four seeds
+# neither is better (6 cm cube on R 96.25% with 4 vs 96.75% with 2; docs/measurements.md).
 #   python -m rs_panda_grasp.curriculum configs/recommended_mean_rounds.yaml --stages base [--seed N]
 # Everything else is configs/recommended.yaml's (its header gives each departure from the paper).
 run: recommended_mean_rounds
