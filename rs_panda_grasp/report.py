@@ -165,10 +165,11 @@ def _fig7(c: _Context) -> None:
     r_base = _eval(base, tune_env, tune_opts, episodes, workers)
     r_red = _eval(red, tune_env, tune_opts, episodes, workers)
     r_smooth = _eval(smooth, tune_env, tune_opts, episodes, workers)
-    lines += [f"Fine-tuning stages on R ({tune_env}, {episodes} episodes a cell, {seeds}); targets: success >= 95%, "
+    r_obst = _eval(roles.get("obstacles"), tune_env, tune_opts, episodes, workers)
+    lines += [f"Fine-tuning stages on R ({tune_env}, no obstacles; {episodes} episodes a cell, {seeds}); targets: success >= 95% for every stage, "
               "band <= 2% of steps (redundancy), mean |qddot| and torque smoothness <= 50% of the base's (smoothing).", "",
               "| policy | success | steps with a joint in the band | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |", "|---|---|---|---|---|"]
-    for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth)):
+    for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth), ("obstacle-tuned", r_obst)):
         if result:
             lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
     if r_base:

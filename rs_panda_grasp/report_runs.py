@@ -68,6 +68,15 @@ def load_run(path: pathlib.Path) -> Run:
     return run
 
 
+def _has_obstacles(task: str) -> bool:
+    """Whether the task is an obstacle scene (the paper's, or any object's); an unknown name is not."""
+    from rs_panda_grasp.tasks import registered_tasks
+    from rs_panda_grasp.tasks.obstacles import ObstacleScene
+
+    cls = registered_tasks().get(task)
+    return isinstance(cls, type) and issubclass(cls, ObstacleScene)
+
+
 def classify(run: Run) -> dict[str, Stage]:
     """Roles of a curriculum's stages: base, redundancy, smoothing, obstacles."""
     roles: dict[str, Stage] = {}
@@ -75,7 +84,7 @@ def classify(run: Run) -> dict[str, Stage]:
         w = stage.weights
         if "base" not in roles and not any(w.get(k, 0) for k in ("joint_limits", "smoothness", "collision")):
             roles["base"] = stage
-        elif stage.env == "PandaGraspObstacles" and "obstacles" not in roles:
+        elif _has_obstacles(stage.env) and "obstacles" not in roles:
             roles["obstacles"] = stage
         elif w.get("smoothness", 0) and "smoothing" not in roles:
             roles["smoothing"] = stage

@@ -45,7 +45,7 @@ def parked_coordinates(task: str) -> tuple[np.ndarray, np.ndarray]:
 def test_step_path_reproduces_recorded_trajectory(task):
     now = rollout(task, RECORDED["actions"])
     parked = dict(zip(("qpos", "qvel"), parked_coordinates(task)))
-    assert parked["qpos"].sum() == (21 if task == "PandaGraspAnyObject" else 0)
+    assert parked["qpos"].sum() == (21 if task.startswith("PandaGraspAnyObject") else 0)
     for key in ("obs", "reward", "qpos", "qvel"):
         before = RECORDED[f"{task}/{key}"]
         assert now[key].shape == before.shape, key

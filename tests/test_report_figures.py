@@ -42,3 +42,27 @@ def test_stages_chain_in_steps_and_wall_clock_and_unfinished_ones_say_so(tmp_pat
     assert plot_curves({**curves, **sac_curves}, tmp_path / "steps.png", "steps")
     assert (tmp_path / "steps.png").stat().st_size > 0
     assert not plot_curves({}, tmp_path / "empty.png", "steps")
+
+
+def test_the_report_finds_each_stage_role_whichever_obstacle_scene_the_last_stage_trained_on(tmp_path):
+    from rs_panda_grasp.report_runs import classify
+
+    def run_with(obstacle_env: str):
+        run = tmp_path / obstacle_env
+        stages = [
+            ("base", "PandaGraspAnyObject", {}),
+            ("redundancy", "PandaGraspAnyObject", {"joint_limits": 1.0}),
+            ("smoothing", "PandaGraspAnyObject", {"joint_limits": 1.0, "smoothness": 4.0}),
+            ("obstacles", obstacle_env, {"joint_limits": 1.0, "smoothness": 0.5, "collision": 5.0}),
+        ]
+        for i, (name, env, reward) in enumerate(stages):
+            (run / name).mkdir(parents=True)
+            config = {"index": i, "name": name, "env": env, "env_options": {"reward": reward}}
+            (run / name / "stage.yaml").write_text(yaml.safe_dump(config))
+        return {role: stage.name for role, stage in classify(load_run(run)).items()}
+
+    every_role = {"base": "base", "redundancy": "redundancy", "smoothing": "smoothing", "obstacles": "obstacles"}
+    assert run_with("PandaGraspObstacles") == every_role
+    assert run_with("PandaGraspAnyObjectObstacles") == every_role
+    # a last stage on an open table is a second smoothing stage, not an obstacle one
+    assert "obstacles" not in run_with("PandaGraspAnyObject")

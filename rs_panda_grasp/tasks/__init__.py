@@ -11,7 +11,7 @@ from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
 from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES, PandaGraspAnyObject
 from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
-from rs_panda_grasp.tasks.obstacles import PandaGraspObstacles
+from rs_panda_grasp.tasks.obstacles import PandaGraspAnyObjectObstacles, PandaGraspObstacles
 from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
 
 #: The shipped tasks, by robosuite name.
@@ -25,6 +25,7 @@ TASKS = {
         PandaGraspMovingCube,
         PandaGraspObstacles,
         PandaGraspAnyObject,
+        PandaGraspAnyObjectObstacles,
     )
 }
 
@@ -46,6 +47,7 @@ __all__ = [
     "TASKS",
     "registered_tasks",
     "PandaGraspAnyObject",
+    "PandaGraspAnyObjectObstacles",
     "PandaGraspCube",
     "PandaGraspCylinder",
     "PandaGraspEnv",
