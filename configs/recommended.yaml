@@ -34,9 +34,12 @@
 #     sample stored and squashed on the way to the env, so PPO's ratio needs no atanh: with SB3's
 #     squashed distribution a first run of this config, whose cloned gripper mean had run to 38,
 #     overflowed (approx_kl inf) at its first update and lost every lift within 100k steps;
-#   * obstacle stage: DAgger on the obstacle scene (4 x 100 episodes, the warm-started policy acting)
-#     before its PPO steps: PPO alone from the base left 5/100 episodes with a collision, DAgger alone
-#     10/200, DAgger then PPO 3/200 (README, docs/measurements.md);
+#   * obstacle stage: DAgger (4 x 100 episodes, the warm-started policy acting) before its PPO steps, on
+#     any object over R's positions with the paper's two cylinders around it in 3 episodes of 4
+#     (PandaGraspAnyObjectObstacles): PPO alone from the base left 5/100 episodes with a collision on the
+#     paper's scene, DAgger alone 10/200, DAgger then PPO 3/200; trained on the paper's scene alone it
+#     kept that scene (200/200, no collision) but lifted only 73% / 59% of any object on R (README,
+#     docs/measurements.md);
 #   * lift_height reward 2.0 (ours, as in practical_anneal): the paper pays nothing between grasping and
 #     the 0.1 m success height.
 # Everything else (controller, gains, 46-dim state, Eq. 1-7 terms, 600-step episodes, gamma, lambda,
@@ -128,18 +131,36 @@ stages:
     normalize: {update: false}
   - name: obstacles
     start_from: smoothing
-    env: PandaGraspObstacles
-    # DAgger on the obstacle scene first (training/pretrain.py, warm start: the policy acts, the teacher
+    # Trained on every object over R's positions, the two cylinders of the paper's scene around the
+    # object in 3 episodes of 4 and parked off the table in the rest (PandaGraspAnyObjectObstacles); the
+    # 6 cm cube, the paper's obstacle object, drawn in half the episodes. Trained on the paper's scene
+    # alone (the cube at its nominal spot, xy range 0), this stage kept the obstacle scene (200/200, no
+    # collision) but lifted 73% / 59% (seeds 0 / 1) of any object on R without obstacles: DAgger at one
+    # spot overwrote the lift elsewhere (the misses held the object and never lifted it).
+    env: PandaGraspAnyObjectObstacles
+    # DAgger on the stage's scene first (training/pretrain.py, warm start: the policy acts, the teacher
     # labels): PPO alone from the previous base left 5/100 episodes with a collision (target 0 in 200);
-    # the teacher, which comes straight down on the object, lifts 40/40 there with none (seeds 424242+),
-    # the previous smoothing stage's teacher too (40/40, none, mean |qddot| 0.439): this stage keeps it,
-    # since the obstacles call for the straight descent from 5 cm.
+    # the teacher, which comes straight down on the object, lifts 40/40 on the paper's scene with none
+    # (seeds 424242+), and any object on R with the cylinders 99/100, 7 with a touch of the hand's housing
+    # (the low objects, whose grasp brings the housing down between the cylinders).
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
     pretrain:
       rounds: 4
       episodes_per_round: 100
       teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
     timesteps: 240000
-    env_options: {object_xy_range: [0.0, 0.0], reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}}
+    env_options:
+      object_xy_range: [0.11, 0.11]
+      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+      obstacle_probability: 0.75
+      reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
+    # Checkpoints scored on 100 episodes of any object on R with the cylinders always there (selection
+    # seeds, not the evaluation's): the scene that holds both of the stage's claims, where touches tell
+    # checkpoints apart. Measured, 200 episodes (seeds 424242-424441), training seeds 0 / 1: scored on 30
+    # episodes of the training scene, seed 1 took step_211200: the paper's scene 199/200 with 1 collision
+    # episode, any object on R 199/200, with the cylinders 21/200 episodes with a touch; scored here it
+    # takes step_0 (DAgger alone; PPO added touches on this scene, 96% -> 89-92% clean lifts): 200/200 with
+    # none, 197/200, 10/200. Seed 0 keeps its last weights either way: 200/200 with none, 200/200, 5/200.
+    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
     ppo: {gae_lambda: 0.99}
     normalize: {update: false}

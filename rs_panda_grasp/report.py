@@ -228,6 +228,15 @@ def _obstacles(c: _Context) -> None:
                   f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
                   f"| obstacle-tuned | {_pct(o_tuned)} | {o_tuned['episodes_with_collision']}/{o_tuned['episodes']} |", "",
                   "Paper: the base policy lifts but collides; the tuned one lifts without collisions.", ""]
+        a_opts = _on(base_opts, {**R_OPTIONS, "obstacle_probability": 1.0})
+        a_base = _eval(base, "PandaGraspAnyObjectObstacles", a_opts, episodes, workers)
+        a_tuned = _eval(obst, "PandaGraspAnyObjectObstacles", a_opts, episodes, workers)
+        if a_base and a_tuned:
+            lines += [f"Beyond the paper: any of the four objects on R with the two cylinders around it (PandaGraspAnyObjectObstacles), "
+                      f"{episodes} episodes, {seeds}.", "",
+                      "| policy | success | episodes with collision |", "|---|---|---|",
+                      f"| base | {_pct(a_base)} | {a_base['episodes_with_collision']}/{a_base['episodes']} |",
+                      f"| obstacle-tuned | {_pct(a_tuned)} | {a_tuned['episodes_with_collision']}/{a_tuned['episodes']} |", ""]
     else:
         missing.append("obstacle comparison (base and obstacles stages)")
         lines += ["missing: needs finished base and obstacles stages", ""]

@@ -1,13 +1,15 @@
 index: 3
 name: obstacles
-env: PandaGraspObstacles
+env: PandaGraspAnyObjectObstacles
 env_options:
   horizon: 600
-  object_xy_range: [0.0, 0.0]
+  object_xy_range: [0.11, 0.11]
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
     lift_height: 2.0, joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
+  objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+  obstacle_probability: 0.75
 algo: ppo
 timesteps: 240000
 seed: 1
@@ -52,6 +54,9 @@ pretrain:
   teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05,
     max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
 selection:
-  episodes: null
+  episodes: 100
   env: null
-  env_options: {}
+  env_options:
+    objects: [cube, small_cube, cylinder, screwdriver]
+    object_xy_range: [0.08, 0.08]
+    obstacle_probability: 1.0
