@@ -213,6 +213,14 @@ def _figs8_9(c: _Context) -> None:
         lines += ["missing: needs finished base and smoothing stages", ""]
 
 
+def _collision_table(base: dict, tuned: dict) -> list[str]:
+    """Success and collision episodes of the base and the obstacle-tuned policy on one scene."""
+    rows = ["| policy | success | episodes with collision |", "|---|---|---|"]
+    for label, result in (("base", base), ("obstacle-tuned", tuned)):
+        rows.append(f"| {label} | {_pct(result)} | {result['episodes_with_collision']}/{result['episodes']} |")
+    return rows
+
+
 def _obstacles(c: _Context) -> None:
     """Obstacles."""
     roles, base, base_opts, episodes, workers, seeds = c.roles, c.base, c.base_opts, c.episodes, c.workers, c.seeds
@@ -224,9 +232,7 @@ def _obstacles(c: _Context) -> None:
     o_tuned = _eval(obst, "PandaGraspObstacles", o_opts, episodes, workers)
     if o_base and o_tuned:
         lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {seeds}; target: >= 95% success and no episode with a collision.", "",
-                  "| policy | success | episodes with collision |", "|---|---|---|",
-                  f"| base | {_pct(o_base)} | {o_base['episodes_with_collision']}/{o_base['episodes']} |",
-                  f"| obstacle-tuned | {_pct(o_tuned)} | {o_tuned['episodes_with_collision']}/{o_tuned['episodes']} |", "",
+                  *_collision_table(o_base, o_tuned), "",
                   "Paper: the base policy lifts but collides; the tuned one lifts without collisions.", ""]
         a_opts = _on(base_opts, {**R_OPTIONS, "obstacle_probability": 1.0})
         a_base = _eval(base, "PandaGraspAnyObjectObstacles", a_opts, episodes, workers)
@@ -234,9 +240,7 @@ def _obstacles(c: _Context) -> None:
         if a_base and a_tuned:
             lines += [f"Beyond the paper: any of the four objects on R with the two cylinders around it (PandaGraspAnyObjectObstacles), "
                       f"{episodes} episodes, {seeds}.", "",
-                      "| policy | success | episodes with collision |", "|---|---|---|",
-                      f"| base | {_pct(a_base)} | {a_base['episodes_with_collision']}/{a_base['episodes']} |",
-                      f"| obstacle-tuned | {_pct(a_tuned)} | {a_tuned['episodes_with_collision']}/{a_tuned['episodes']} |", ""]
+                      *_collision_table(a_base, a_tuned), ""]
     else:
         missing.append("obstacle comparison (base and obstacles stages)")
         lines += ["missing: needs finished base and obstacles stages", ""]
