@@ -25,6 +25,11 @@ defaults:
     target_entropy: -8.0         # -dim(A)
     target_update_interval: 1
   checkpoint_every: 100000
+  # final/ = the best-scored checkpoint, as in the PPO runs: SAC's deterministic policy lifts at some
+  # checkpoints and not at others (README, Speed). Scored on 100 episodes of the cube within +-2 cm
+  # of its spot, so that the episodes differ (on the fixed cube every one is the same episode).
+  select: best
+  selection: {episodes: 100, env_options: {object_xy_range: [0.02, 0.02]}}
 stages:
   - name: base
     timesteps: 2000000

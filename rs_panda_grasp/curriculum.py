@@ -54,8 +54,9 @@ def _same_start_form(stage_config: dict, cur: Curriculum) -> dict:
     return stage_config
 
 
-def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
-    """Refuse to continue a run whose finished or started stages were made by a different config."""
+def check_existing_output(cur: Curriculum, runs_dir: Path, ignore: tuple[str, ...] = ()) -> None:
+    """Refuse to continue a run whose finished or started stages were made by a different config
+    (keys in ``ignore`` may differ: ``--reselect`` changes the selection keys only)."""
     for stage in cur.stages:
         existing = runs_dir / cur.run / stage.name / "stage.yaml"
         if not existing.is_file():
@@ -63,6 +64,7 @@ def check_existing_output(cur: Curriculum, runs_dir: Path) -> None:
         # a key added to the schema since that run, at its default, is no difference
         before = _same_start_form(deep_merge(STAGE_DEFAULTS, yaml.safe_load(existing.read_text())), cur)
         now = _same_start_form(yaml.safe_load(stage_yaml(stage)), cur)
+        before, now = ({k: v for k, v in d.items() if k not in ignore} for d in (before, now))
         if before != now:
             keys = sorted(k for k in set(before) | set(now) if before.get(k) != now.get(k))
             raise ConfigError(
@@ -161,6 +163,27 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
     return written
 
 
+def _selection_keys() -> tuple[str, ...]:
+    from rs_panda_grasp.training.stage import SELECTION_KEYS  # torch and SB3 only when asked for
+
+    return SELECTION_KEYS
+
+
+def reselect(cur: Curriculum, runs_dir: Path) -> int:
+    """``--reselect``: every stage of ``cur`` chooses its final/ again (training/stage.py's reselect_stage)."""
+    from rs_panda_grasp.training.stage import reselect_stage
+
+    for stage in cur.stages:
+        stage_dir = runs_dir / cur.run / stage.name
+        try:
+            result = reselect_stage(stage, stage_dir, log=lambda msg: print(msg, flush=True))
+        except ValueError as exc:
+            print(exc, file=sys.stderr)
+            return USAGE_EXIT
+        print(f"  {stage.name}: evaluation success {result['success_rate']:.0%} over {result['episodes']} episodes", flush=True)
+    return 0
+
+
 def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) -> Curriculum:
     """The curriculum with every stage's seed replaced (run folder ``<run>/seed_<k>``) and/or only some stages."""
     stages = cur.stages
@@ -189,19 +212,25 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--check", action="store_true", help="validate the config (building each env once) and exit")
     parser.add_argument("--seed", type=int, default=None, help="train every stage with this seed instead; output goes to runs/<run>/seed_<k>/")
     parser.add_argument("--stages", nargs="+", default=None, metavar="NAME", help="run only these stages (a start_from stage must be done)")
+    parser.add_argument("--reselect", action="store_true",
+                        help="do not train: choose each finished stage's final/ again from its kept checkpoints by the "
+                             "config's select: best and selection (only those keys and eval_episodes may differ from "
+                             "the stage's stage.yaml; the previous records go to previous_selection/)")
     args = parser.parse_args(argv)
     if args.config is None:
         print(_usage(parser))
         return USAGE_EXIT
     try:
         cur = select_stages(load_config(args.config), args.seed, args.stages)
-        check_existing_output(cur, args.runs_dir)
+        check_existing_output(cur, args.runs_dir, ignore=_selection_keys() if args.reselect else ())
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT
     if args.check:
         print(f"{cur.path}: ok, {len(cur.stages)} stages -> {args.runs_dir / cur.run}")
         return 0
+    if args.reselect:
+        return reselect(cur, args.runs_dir)
     from rs_panda_grasp.training.divergence import TrainingDiverged
 
     try:

@@ -10,6 +10,7 @@ sees), as a rolling mean over :data:`SMOOTHING_EPISODES` episodes.
 
 from __future__ import annotations
 
+import json
 import pathlib
 from typing import Any
 
@@ -69,6 +70,14 @@ def first_reaching(curve: list[dict[str, float]], level: float = SUCCESS_LEVEL) 
     return next((p for p in curve if p["success"] >= level), None)
 
 
+def final_steps(stage: Stage) -> str:
+    """The training step of the weights the stage hands on (with ``select: best``, the chosen checkpoint's)."""
+    record = stage.final / "checkpoint.json" if stage.final else None
+    if record is None or not record.is_file():
+        return "-"
+    return f"{json.loads(record.read_text())['num_timesteps']:,}"
+
+
 def training_starts(stage: Stage) -> str:
     """Where the stage's training episodes began: all at q0, or a share from scripted warm starts."""
     first = float((stage.config.get("env_options") or {}).get("scripted_start", 0.0) or 0.0)
@@ -97,7 +106,7 @@ def ppo_against_sac(root: pathlib.Path, run_dir: pathlib.Path, fig_dir: pathlib.
               f"{SMOOTHING_EPISODES}. Evaluation: the nominal start (one distinct episode) and {episodes} episodes with 2% joint noise, "
               "deterministic policy.", "", "![PPO against SAC](report/ppo_vs_sac.png)", "",
               f"| run | training starts | steps | training wall-clock | steps/s | first at {SUCCESS_LEVEL:.0%} (steps, wall-clock) | "
-              "nominal start | 2% joint noise |", "|---|---|---|---|---|---|---|---|"]
+              "final/ (steps) | nominal start | 2% joint noise |", "|---|---|---|---|---|---|---|---|---|"]
     for label, stage in pairs.items():
         curve = curves[label]
         options, _ = split_options(stage.config.get("env_options") or {})  # evaluation never warm-starts
@@ -107,6 +116,6 @@ def ppo_against_sac(root: pathlib.Path, run_dir: pathlib.Path, fig_dir: pathlib.
         first = first_reaching(curve)
         reached = f"{first['timesteps']:,.0f}, {first['wall_seconds']:,.0f} s" if first else "never"
         trained = f"{end['timesteps']:,.0f} | {end['wall_seconds']:,.0f} s | {end['timesteps'] / max(end['wall_seconds'], 1e-9):,.0f}" if end else "- | - | -"
-        lines.append(f"| `{label}` | {training_starts(stage)} | {trained} | {reached} | {percent(nominal)} | {percent(noisy)} |")
+        lines.append(f"| `{label}` | {training_starts(stage)} | {trained} | {reached} | {final_steps(stage)} | {percent(nominal)} | {percent(noisy)} |")
     lines += ["", "Paper: SAC reaches the task in fewer steps, PPO in less wall-clock. Wall-clock is as logged while training, "
               "on whatever else shared the machine then (runs/README.md).", ""]

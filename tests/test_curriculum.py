@@ -505,6 +505,61 @@ def test_selection_scores_on_its_own_task_and_episode_count(tmp_path, monkeypatc
     assert json.loads((runs / "pick" / "base" / "eval.json").read_text())["episodes"] == TINY["defaults"]["eval_episodes"]
 
 
+def test_reselect_chooses_final_again_without_training_and_loses_nothing(tmp_path):
+    """--reselect on a stage trained with select: last: no training step, the last weights kept in
+    last/, the previous records in previous_selection/, final/ the best-scored candidate under the
+    config's new selection; refused for any other change of the config, and a second time."""
+    trained = {"run": "again", "defaults": dict(TINY["defaults"]), "stages": [{"name": "base", "timesteps": 300}]}
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, trained)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    stage = runs / "again" / "base"
+    last_weights = (stage / "final" / "model.zip").read_bytes()
+    curve = (stage / "progress.csv").read_bytes()
+    old_yaml = (stage / "stage.yaml").read_text()
+    assert not (stage / "last").exists() and len(list((stage / "checkpoints").glob("step_*"))) >= 2
+
+    scored = {"object_xy_range": [0.02, 0.02]}
+    reselected = {**trained, "defaults": {**trained["defaults"], "select": "best", "eval_episodes": 3,
+                                          "selection": {"episodes": 2, "env_options": scored}}}
+    path = write_config(tmp_path, reselected)
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2  # a plain run refuses the changed config
+    assert (stage / "final" / "model.zip").read_bytes() == last_weights
+    assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 0
+
+    assert (stage / "last" / "model.zip").read_bytes() == last_weights
+    assert (stage / "previous_selection" / "stage.yaml").read_text() == old_yaml
+    assert json.loads((stage / "previous_selection" / "eval.json").read_text())["episodes"] == 2
+    assert (stage / "progress.csv").read_bytes() == curve  # nothing was trained
+    selection = json.loads((stage / "selection.json").read_text())
+    assert selection["episodes"] == 2 and selection["env_options"]["object_xy_range"] == [0.02, 0.02]
+    names = [c["checkpoint"] for c in selection["candidates"]]
+    assert names[-1] == "last" and all(n.startswith("checkpoints/step_") for n in names[:-1]) and len(names) >= 3
+    assert (stage / "final" / "model.zip").read_bytes() == (stage / selection["chosen"] / "model.zip").read_bytes()
+    now = yaml.safe_load((stage / "stage.yaml").read_text())
+    assert now["select"] == "best" and now["eval_episodes"] == 3
+    assert json.loads((stage / "eval.json").read_text())["episodes"] == 3 and (stage / "DONE").is_file()
+    assert main([str(path), "--runs-dir", str(runs), "--check"]) == 0  # the folder now is what the config gives
+
+    before = {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()}
+    assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 2  # once only: previous_selection/ exists
+    longer = {**reselected, "stages": [{"name": "base", "timesteps": 400}]}
+    assert main([str(write_config(tmp_path, longer)), "--runs-dir", str(runs), "--reselect"]) == 2  # not a selection key
+    assert {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()} == before
+
+
+def test_reselect_refuses_a_stage_without_checkpoints_or_select_best(tmp_path, capsys):
+    trained = {"run": "bare", "defaults": {**TINY["defaults"], "checkpoint_every": 10_000},
+               "stages": [{"name": "base", "timesteps": 200}]}
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, trained)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert main([str(write_config(tmp_path, trained)), "--runs-dir", str(runs), "--reselect"]) == 2
+    assert "needs select: best" in capsys.readouterr().err
+    best = {**trained, "defaults": {**trained["defaults"], "select": "best"}}
+    assert main([str(write_config(tmp_path, best)), "--runs-dir", str(runs), "--reselect"]) == 2
+    assert "no checkpoints/step_* kept" in capsys.readouterr().err
+    assert (runs / "bare" / "base" / "DONE").is_file() and not (runs / "bare" / "base" / "previous_selection").exists()
+
+
 def test_selection_section_is_checked_before_anything_runs(tmp_path):
     base = {"run": "bad", "defaults": dict(TINY["defaults"]), "stages": [{"name": "base", "timesteps": 100}]}
     cases = {

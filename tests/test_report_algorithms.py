@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import imageio.v3 as iio
 import pytest
 import yaml
 
-from rs_panda_grasp.report_algorithms import first_reaching, ppo_against_sac, q0_success_curve, same_task_ppo
+from rs_panda_grasp.report_algorithms import final_steps, first_reaching, ppo_against_sac, q0_success_curve, same_task_ppo
 from rs_panda_grasp.report_runs import load_run
 
 COLUMNS = ["timesteps", "wall_seconds", "episodes", "mean_return", "success_rate", "q0_episodes", "q0_success_rate"]
@@ -66,7 +67,7 @@ def test_section_writes_the_figure_and_one_row_per_algorithm(runs):
     assert not missing
     ppo_row = next(line for line in lines if line.startswith("| `practical/base (ppo, unfinished)` |"))
     sac_row = next(line for line in lines if line.startswith("| `sac_base_sbx/base (sac, unfinished)` |"))
-    assert "| 80% -> 0% scripted warm starts | 20 | 10 s | 2 | 20, 10 s | missing | missing |" in ppo_row
+    assert "| 80% -> 0% scripted warm starts | 20 | 10 s | 2 | 20, 10 s | - | missing | missing |" in ppo_row
     assert "| q0 | 40 | 400 s | 0 | 40, 400 s |" in sac_row  # 8 of its 16 q0 episodes lifted by row 4: 50%
     assert iio.imread(runs / "ppo_vs_sac.png").std() > 1
 
@@ -76,3 +77,14 @@ def test_section_says_what_is_missing(tmp_path):
     missing: list[str] = []
     ppo_against_sac(tmp_path, tmp_path / "recommended", tmp_path, 5, 1, lines, missing)
     assert lines[-2:] == ["missing", ""] and "a SAC run" in missing[0]
+
+
+def test_the_table_says_from_which_step_the_handed_on_weights_are(runs):
+    """A stage that selected an earlier checkpoint (select: best) is evaluated at that step, not at its curve's end."""
+    stage_dir = runs / "sac_base_sbx" / "base"
+    assert final_steps(load_run(runs / "sac_base_sbx").stages[0]) == "-"  # unfinished: no final/
+    (stage_dir / "final").mkdir()
+    (stage_dir / "final" / "model.zip").write_bytes(b"")
+    (stage_dir / "final" / "checkpoint.json").write_text(json.dumps({"num_timesteps": 1_000_000, "wall_seconds": 1.0}))
+    (stage_dir / "DONE").write_text("x")
+    assert final_steps(load_run(runs / "sac_base_sbx").stages[0]) == "1,000,000"

@@ -12,6 +12,8 @@ A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
                                    weights and selection.json every candidate's score)
     eval.json                      deterministic evaluation after the stage
     DONE                           written last
+    previous_selection/            after ``curriculum --reselect``: the stage.yaml, eval.json and
+                                   selection.json it replaced
 
 Everything is written atomically (:mod:`rs_panda_grasp.files`): a checkpoint is complete or absent.
 The order of events in :func:`run_stage`: build envs, build or load the model, learn with the
@@ -20,16 +22,18 @@ callbacks, save ``final/``, evaluate, write ``DONE``.
 
 from __future__ import annotations
 
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import torch as th
+import yaml
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 
-from rs_panda_grasp.files import atomic_write_json, atomic_write_text, remove_leftovers
+from rs_panda_grasp.files import atomic_dir, atomic_write_json, atomic_write_text, remove_leftovers
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training import models
 from rs_panda_grasp.training.callbacks import (
@@ -43,6 +47,7 @@ from rs_panda_grasp.training.checkpoints import (
     load_policy,
     resolve_checkpoint,
     save_checkpoint,
+    step_checkpoints,
     step_folder,
 )
 from rs_panda_grasp.training.config import Stage, stage_yaml
@@ -95,6 +100,50 @@ def _run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool
     atomic_write_json(stage_dir / "eval.json", result)
     atomic_write_text(stage_dir / "DONE", time.strftime("%Y-%m-%dT%H:%M:%S") + "\n")
     return result
+
+
+#: Stage keys that only decide which weights a finished stage hands on and how they are scored:
+#: :func:`reselect_stage` may change them on a trained stage (everything else must match).
+SELECTION_KEYS = ("select", "selection", "eval_episodes")
+
+
+def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = print) -> dict[str, Any]:
+    """Choose a finished stage's ``final/`` again, by the config's ``select: best`` and ``selection``.
+
+    For a stage trained with another selection (or ``select: last``) whose checkpoints are kept:
+    nothing is retrained. The stage's previous ``stage.yaml``, ``eval.json`` and ``selection.json``
+    move to ``previous_selection/``; the last weights stay in ``last/`` (``final/`` itself, when the
+    stage kept its last weights), so no weights are lost; then the usual selection and evaluation
+    run and ``DONE`` is written again.
+    """
+    if stage.settings.select != "best":
+        raise ValueError(f"{stage_dir}: --reselect needs select: best in the config (it has {stage.settings.select!r})")
+    if not (stage_dir / "DONE").is_file():
+        raise ValueError(f"{stage_dir}: not finished (no DONE): run the stage instead")
+    if not step_checkpoints(stage_dir):
+        raise ValueError(f"{stage_dir}: no checkpoints/step_* kept, nothing to choose from")
+    before = yaml.safe_load((stage_dir / "stage.yaml").read_text())
+    last, final = stage_dir / "last", stage_dir / "final"
+    if not (last / "model.zip").is_file() and before.get("select", "last") != "last":
+        raise ValueError(f"{stage_dir}: no last/ and final/ is a selected copy: the last weights are not kept")
+    previous = stage_dir / "previous_selection"
+    if previous.exists():
+        raise ValueError(f"{previous} exists: a stage is reselected once; move it away first")
+
+    def keep_records(tmp: Path) -> None:
+        for name in ("stage.yaml", "eval.json", "selection.json"):
+            if (stage_dir / name).is_file():
+                shutil.copy2(stage_dir / name, tmp / name)
+
+    atomic_dir(previous, keep_records)
+    (stage_dir / "DONE").unlink()
+    if (last / "model.zip").is_file():
+        shutil.rmtree(final)
+    else:
+        final.rename(last)  # select: last: final/ was the last weights
+    atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
+    log(f"  reselecting {stage_dir} (previous records in {previous.name}/)")
+    return run_stage(stage, stage_dir, None, progress=False, log=log)
 
 
 def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> None:

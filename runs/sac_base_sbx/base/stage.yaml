@@ -17,7 +17,7 @@ log_every: 1800
 eval_episodes: 10
 scripted_start_final: null
 save_replay_buffer: true
-select: last
+select: best
 showcase: false
 ppo: {learning_rate: 0.0003, rollout_steps: 1800, n_steps: null, batch_size: 512,
   n_epochs: 15, gamma: 0.99, gae_lambda: 0.95, clip_range: 0.2, clip_range_vf: null,
@@ -42,5 +42,12 @@ pretrain:
   batch_size: 2048
   learning_rate: 0.001
   log_std: -1.5
+  mean_rounds: 0
   value_epochs: 20
+  workers: 1
   teacher: {}
+selection:
+  episodes: 100
+  env: null
+  env_options:
+    object_xy_range: [0.02, 0.02]
