@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -193,8 +194,11 @@ def _checkpoint_starts(path: Path) -> list[str]:
 
 
 def _produced_by_shipped_config(start: str) -> bool:
-    """Whether ``runs/<run>/<stage>`` is a stage that one of the shipped configs trains."""
+    """Whether ``runs/<run>/<stage>`` (or ``runs/<run>/seed_<k>/<stage>``, which ``--seed k`` trains)
+    is a stage that one of the shipped configs trains."""
     parts = Path(start).parts
+    if len(parts) == 4 and re.fullmatch(r"seed_\d+", parts[2]):
+        parts = (parts[0], parts[1], parts[3])
     if len(parts) != 3 or parts[0] != "runs":
         return False
     for path in shipped_configs():
@@ -210,7 +214,7 @@ def test_every_shipped_config_loads_and_builds_its_envs(path):
     does and each of its distinct envs builds, resets and steps on the training path.
 
     Configs whose start_from names a checkpoint of another run (adapt_*: runs/full/base;
-    practical/adapt_*: runs/practical_anneal/base; table3/*: runs/recommended/base) are loaded
+    practical/adapt_*: runs/practical_anneal/base; table3/*: runs/recommended/base or seed_1/base) are loaded
     with check_checkpoints=False, because that checkpoint exists only once the other config has
     been trained; instead the path must be a stage that a shipped config trains. Every other
     config is loaded with the checkpoint check on.

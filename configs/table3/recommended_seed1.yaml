@@ -1,0 +1,36 @@
+# Table 3 from the second training seed's base (runs/recommended/seed_1/base): the three runs of recommended_offset10/20/moving.yaml, from that base, training seed 1
+# Each stage is one of the three adaptations, as in the seed-0 configs beside this one (3 DAgger rounds of
+# 60 episodes from the base, then 134k PPO steps, <= 250k env steps), each starting from the seed-1 base,
+# evaluated with +-2 cm jitter around the displaced spot and 2% joint noise. A check that the adaptations
+# do not hang on one base.
+#   python -m rs_panda_grasp.curriculum configs/table3/recommended_seed1.yaml   (needs runs/recommended/seed_1/base)
+run: recommended_table3_seed1
+defaults:
+  env_options:
+    horizon: 600
+    object_xy_range: [0.02, 0.02]
+    joint_noise: 0.02
+    reward: {lift_height: 2.0}
+  n_envs: 16
+  seed: 1
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5, gae_lambda: 0.99}
+  normalize: {update: false}     # as the recommended fine-tuning stages (see configs/recommended.yaml)
+  checkpoint_every: 60000
+  eval_episodes: 30
+  select: best
+  pretrain: {rounds: 3, episodes_per_round: 60, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
+  timesteps: 120000
+stages:
+  - name: offset10
+    env: PandaGraspCube
+    start_from: runs/recommended/seed_1/base
+    env_options: {object_offset: [0.0, 0.10]}
+  - name: offset20
+    env: PandaGraspCube
+    start_from: runs/recommended/seed_1/base
+    env_options: {object_offset: [0.0, 0.20]}
+  - name: moving
+    env: PandaGraspMovingCube
+    start_from: runs/recommended/seed_1/base
+    env_options: {conveyor_speed: 0.1}
