@@ -22,6 +22,7 @@ import yaml
 
 from rs_panda_grasp.training.config import (
     CONFIGS_DIR,
+    SELECTION_KEYS,
     STAGE_DEFAULTS,
     ConfigError,
     Curriculum,
@@ -163,12 +164,6 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
     return written
 
 
-def _selection_keys() -> tuple[str, ...]:
-    from rs_panda_grasp.training.stage import SELECTION_KEYS  # torch and SB3 only when asked for
-
-    return SELECTION_KEYS
-
-
 def reselect(cur: Curriculum, runs_dir: Path) -> int:
     """``--reselect``: every stage of ``cur`` chooses its final/ again (training/stage.py's reselect_stage)."""
     from rs_panda_grasp.training.stage import reselect_stage
@@ -222,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
         return USAGE_EXIT
     try:
         cur = select_stages(load_config(args.config), args.seed, args.stages)
-        check_existing_output(cur, args.runs_dir, ignore=_selection_keys() if args.reselect else ())
+        check_existing_output(cur, args.runs_dir, ignore=SELECTION_KEYS if args.reselect else ())
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT

@@ -65,6 +65,10 @@ NORMALIZE_DEFAULTS = defaults(NormalizeSection)
 PRETRAIN_DEFAULTS = defaults(PretrainSection)
 SELECTION_DEFAULTS = defaults(SelectionSection)
 STAGE_DEFAULTS = defaults(StageSection)
+
+#: Stage keys that only decide which weights a finished stage hands on and how they are scored:
+#: ``curriculum --reselect`` may change them on a trained stage (everything else must match).
+SELECTION_KEYS = ("select", "selection", "eval_episodes")
 NESTED_SCHEMAS = {key: schema(section) for key, section in SECTIONS.items()}
 STAGE_SCHEMA = schema(StageSection)
 TOP_KEYS = ("run", "defaults", "stages")

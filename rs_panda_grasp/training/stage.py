@@ -102,11 +102,6 @@ def _run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool
     return result
 
 
-#: Stage keys that only decide which weights a finished stage hands on and how they are scored:
-#: :func:`reselect_stage` may change them on a trained stage (everything else must match).
-SELECTION_KEYS = ("select", "selection", "eval_episodes")
-
-
 def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = print) -> dict[str, Any]:
     """Choose a finished stage's ``final/`` again, by the config's ``select: best`` and ``selection``.
 
