@@ -9,7 +9,9 @@ normalisation. Reported (and written as JSON):
 
 * success rate (an episode succeeds if any step is grasped and lifted) with a 95% Wilson interval;
 * mean episode return and mean steps with success;
-* % of steps with any joint inside the 15% joint-limit band (paper Fig. 7);
+* % of steps with any joint inside the 15% joint-limit band (paper Fig. 7), split into the steps
+  the start forces (:func:`band_steps`: a joint that began inside its band and has not left it yet)
+  and the steps the policy causes (a joint back inside its band after having been out of it);
 * mean |qddot| over arm joints and steps, and torque smoothness: mean |tau_t - tau_{t-1}|
   of the commanded arm torques between policy steps, N m (Figs. 8-9);
 * steps with an obstacle collision, episodes with any;
@@ -88,14 +90,46 @@ def failure_kind(success: bool, ever_grasped: bool, max_object_height: float, li
     return "grasped_not_lifted" if ever_grasped else "never_grasped"
 
 
+class BandSteps:
+    """Counts an episode's steps with a joint in its limit band, and which of them the policy caused.
+
+    With 2% joint noise the elbow starts inside its band in about half the episodes, and the paper's
+    gains need ~15 steps to drive it out at full speed (``limit_exit``): those steps are the start's.
+    A step is a *re-entry* when some joint is inside its band after having been outside it earlier
+    in the episode (its start included): no start forces that, the policy does. Every band step is
+    one or the other, so ``band = start + re-entry``.
+    """
+
+    def __init__(self, inside_at_start: np.ndarray) -> None:
+        self.has_been_out = ~np.asarray(inside_at_start, dtype=bool)
+        self.band = 0
+        self.reentry = 0
+
+    def add(self, inside: np.ndarray) -> None:
+        """One step's per-joint band flags (the info's ``joints_near_limit``)."""
+        if inside.any():
+            self.band += 1
+            if (inside & self.has_been_out).any():
+                self.reentry += 1
+        self.has_been_out |= ~inside
+
+
+def band_steps(env) -> BandSteps:
+    """A :class:`BandSteps` for ``env``'s episode, from its start (call it right after the reset)."""
+    from rs_panda_grasp.rewards import inside_band
+
+    return BandSteps(inside_band(env._arm_qpos_view, env._joint_low, env._joint_high, env._joint_band))
+
+
 def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) -> dict[str, Any]:
     """One evaluation episode (:func:`rs_panda_grasp.rollout.run_episode`); returns its metrics (and traces if asked).
 
     ``warm_start`` (a :class:`~rs_panda_grasp.gym_env.ScriptedWarmStart`) only when asked for explicitly.
     """
     start = []
+    band: list[BandSteps] = []
     per_joint = np.zeros(ARM_DOF)
-    sums = {"qacc": 0.0, "dtau": 0.0, "near_limit": 0, "collision": 0, "grasped": False, "max_height": -math.inf}
+    sums = {"qacc": 0.0, "dtau": 0.0, "collision": 0, "grasped": False, "max_height": -math.inf}
     prev_tau: list[np.ndarray] = []
     qvel_trace, tau_trace = [], []
 
@@ -103,6 +137,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         if warm_start is not None:
             warm_start(task)
         start.append(start_fingerprint(task))
+        band.append(band_steps(task))
 
     def on_step(step) -> None:
         info = step.info
@@ -111,7 +146,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
             sums["dtau"] += float(np.mean(np.abs(tau - prev_tau[0])))
         prev_tau[:] = [tau]
         sums["qacc"] += info["mean_abs_qacc"]
-        sums["near_limit"] += int(bool(np.any(info["joints_near_limit"])))
+        band[0].add(info["joints_near_limit"])
         per_joint[:] += info["joints_near_limit"]
         sums["collision"] += int(info["collision"])
         sums["grasped"] = sums["grasped"] or info["grasped"]
@@ -130,7 +165,8 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         "return": episode.ret,
         "steps": steps,
         "success_steps": episode.success_steps,
-        "near_limit_fraction": sums["near_limit"] / steps,
+        "near_limit_fraction": band[0].band / steps,
+        "band_reentry_fraction": band[0].reentry / steps,
         "near_limit_fraction_per_joint": (per_joint / steps).tolist(),
         "mean_abs_qacc": sums["qacc"] / steps,
         "torque_smoothness": sums["dtau"] / max(1, steps - 1),
@@ -172,7 +208,7 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
     lo, hi = wilson_interval(trial_wins, len(trials))
     lifts = [e["time_to_first_lift"] for e in episodes if e["time_to_first_lift"] is not None]
     returns = np.array([e["return"] for e in episodes])
-    return {
+    out = {
         "episodes": n,
         "successes": wins,
         "success_rate": wins / n if n else 0.0,
@@ -194,6 +230,11 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         "time_to_first_lift_mean_s": float(np.mean(lifts)) if lifts else None,
         "failures": {kind: sum(e.get("failure") == kind for e in episodes) for kind in FAILURE_KINDS},
     }
+    if n and all("band_reentry_fraction" in e for e in episodes):  # episodes recorded before the split lack it
+        # the band's steps caused by a joint coming back into it (BandSteps); the starts force the rest
+        out["joint_limit_reentry_step_percent"] = 100.0 * float(np.mean([e["band_reentry_fraction"] for e in episodes]))
+        out["episodes_reentering_band"] = int(sum(e["band_reentry_fraction"] > 0 for e in episodes))
+    return out
 
 
 def evaluate(
@@ -276,6 +317,16 @@ def _failure_lines(result: dict) -> list[str]:
     return ["  failures           " + ", ".join(f"{kind.replace('_', ' ')} {n}" for kind, n in counts.items() if n)]
 
 
+def _band_line(result: dict) -> str:
+    line = f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps"
+    if "joint_limit_reentry_step_percent" not in result:  # a result written before the split
+        return line
+    reentry = result["joint_limit_reentry_step_percent"]
+    start = result["joint_limit_step_percent"] - reentry
+    return (line + f": {start:.1f}% while a joint that started in it has not left yet, {reentry:.1f}% with a joint "
+            f"back in it ({result['episodes_reentering_band']} of {result['episodes']} episodes)")
+
+
 def _format(result: dict) -> str:
     lo, hi = result["success_rate_ci95"]
     lift = result["time_to_first_lift_mean_s"]
@@ -286,7 +337,7 @@ def _format(result: dict) -> str:
             _success_line(result),
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
             f"  steps with success {result['mean_success_steps']:.1f} per episode",
-            f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps",
+            _band_line(result),
             f"  mean |qddot|       {result['mean_abs_qacc']:.3f} rad/s^2",
             f"  torque smoothness  {result['torque_smoothness']:.4f} N m per step",
             f"  collisions         {result['collision_steps']} steps, {result['episodes_with_collision']} episodes",

@@ -168,10 +168,12 @@ def _fig7(c: _Context) -> None:
     r_obst = _eval(roles.get("obstacles"), tune_env, tune_opts, episodes, workers)
     lines += [f"Fine-tuning stages on R ({tune_env}, no obstacles; {episodes} episodes a cell, {seeds}); targets: success >= 95% for every stage, "
               "band <= 2% of steps (redundancy), mean |qddot| and torque smoothness <= 50% of the base's (smoothing).", "",
-              "| policy | success | steps with a joint in the band | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |", "|---|---|---|---|---|"]
+              "| policy | success | steps with a joint in the band | of them with a joint back in its band (episodes) | mean abs qddot (rad/s^2) | torque smoothness (N m/step) |",
+              "|---|---|---|---|---|---|"]
     for label, result in (("base", r_base), ("redundancy-tuned", r_red), ("smoothing-tuned", r_smooth), ("obstacle-tuned", r_obst)):
         if result:
-            lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
+            lines.append(f"| {label} | {_pct(result)} | {result['joint_limit_step_percent']:.1f}% | {result['joint_limit_reentry_step_percent']:.1f}% "
+                         f"({result['episodes_reentering_band']}) | {result['mean_abs_qacc']:.3f} | {result['torque_smoothness']:.4f} |")
     if r_base:
         from rs_panda_grasp.evaluate import evaluate
 
@@ -179,7 +181,8 @@ def _fig7(c: _Context) -> None:
         lines += ["", f"Floor of the band metric on these starts: `limit_exit` (every joint in the band driven out at full "
                       f"speed from step 0, nothing else) spends {floor['joint_limit_step_percent']:.1f}% of steps in it: 2% "
                       "joint noise puts the elbow inside its band in about half the starts, and under the paper's velocity "
-                      "gains it takes ~15 steps at a saturated command to leave."]
+                      "gains it takes ~15 steps at a saturated command to leave. The steps with a joint *back* in its band, after "
+                      "having been out of it, are the ones a policy causes (`evaluate.BandSteps`); the floor has none."]
     lines.append("")
     if r_base and r_red:
         plot_bars(

@@ -120,6 +120,7 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs):
     assert "| cube +10 cm | " in text and "| cube +10 cm | missing" not in text  # the sibling adapt run is used
     assert "| cube +20 cm | missing | missing" in text  # never filled in
     assert re.search(r"`limit_exit` .* spends \d+\.\d% of steps in it", text)  # Fig. 7's floor, measured
+    assert re.search(r"\| redundancy-tuned \| [^|]+ \| \d+\.\d% \| \d+\.\d% \(\d+\) \|", text)  # the band, and its re-entries
     # the obstacle stage is scored on R (the task kept), on the paper's scene and on any object with the cylinders
     assert sum(line.startswith("| obstacle-tuned | ") for line in text.splitlines()) == 3
     assert "any of the four objects on R with the two cylinders around it" in text

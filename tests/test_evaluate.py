@@ -139,6 +139,8 @@ def test_limit_exit_leaves_the_band_the_noise_put_the_elbow_in(make_env):
     leave = run_episode(env, LimitExitPolicy(), seed)
     assert still["near_limit_fraction"] == 1.0
     assert 0.0 < leave["near_limit_fraction"] < 0.75
+    # the start's band steps, not the policy's: neither ever brings a joint back into its band
+    assert still["band_reentry_fraction"] == 0.0 and leave["band_reentry_fraction"] == 0.0
     nominal = make_env("PandaGraspCube", joint_noise=0.0, horizon=40)
     assert run_episode(nominal, LimitExitPolicy(), 0)["near_limit_fraction"] == 0.0
 
@@ -174,3 +176,46 @@ def test_bad_teacher_spec_names_the_option(spec, message):
 
     with pytest.raises(ValueError, match=message):
         load(spec)
+
+
+def test_band_steps_split_the_starts_band_from_re_entries():
+    """Joint 1 starts inside its band: its steps there are the start's until it leaves; a joint
+    inside its band after having been out of it (joint 1 again, or joint 2 that started out) is a re-entry."""
+    from rs_panda_grasp.evaluate import BandSteps
+
+    flags = lambda *inside: np.array([j in inside for j in range(7)])  # noqa: E731
+    band = BandSteps(flags(0))
+    for step in (flags(0), flags(0), flags(), flags(0), flags(1), flags(), flags(0, 1)):
+        band.add(step)
+    assert (band.band, band.reentry) == (5, 3)
+    late = BandSteps(flags(0))
+    late.add(flags(0, 1))  # joint 2 was out at the start: in its band now is a re-entry, joint 1 still the start's
+    assert (late.band, late.reentry) == (1, 1)
+
+
+class _DriveJoint:
+    """Drives one joint at full speed in one direction, the others held: it walks into a band from outside."""
+
+    def __init__(self, joint: int, direction: float) -> None:
+        self.joint, self.direction = joint, direction
+
+    def reset(self, env) -> None:
+        pass
+
+    def __call__(self, obs):
+        action = np.zeros(8)
+        action[self.joint] = self.direction
+        return action
+
+
+def test_a_policy_that_drives_a_joint_into_its_band_is_counted_as_re_entering(make_env):
+    from rs_panda_grasp.evaluate import run_episode, summarise
+
+    env = make_env("PandaGraspCube", joint_noise=0.0, horizon=150)
+    joint = 3  # the elbow sits 0.004 rad outside its lower band at q0
+    episode = run_episode(env, _DriveJoint(joint, -1.0), seed=0)
+    assert episode["near_limit_fraction_per_joint"][joint] > 0.1
+    assert episode["band_reentry_fraction"] == episode["near_limit_fraction"] > 0.1  # q0 is outside every band
+    summary = summarise([episode, run_episode(env, _DriveJoint(joint, +1.0), seed=0)])
+    assert summary["episodes_reentering_band"] == 1
+    assert summary["joint_limit_reentry_step_percent"] == pytest.approx(50.0 * episode["band_reentry_fraction"])
