@@ -98,13 +98,11 @@ stages:
     # that lifts to 0.12 m above rest instead of 0.18 (success is 0.1 m): the long lift straightened the
     # elbow into its band. The teacher, any object on R, 100 episodes (docs/measurements.md): band 4.1% ->
     # 2.9% (floor 2.5%), 100/100. PPO alone from the base moved the band 4.4% -> 4.2% (307k steps).
-    # The teacher also lifts with the shoulder alone and starts its push at 25% of a joint's range (was 22%):
-    # near the robot (-x edge of R) the old lift bent the elbow, and the wrist drifted, back into their
-    # bands after having left them. Any object on R, 200 episodes: teacher 200/200 both ways, episodes with
-    # a joint back in its band 9 -> 2, band 3.0% -> 2.8%; the seed-0 stage 12 -> 0 of 200, band 3.9% -> 2.6%
-    # (docs/measurements.md, "The band's re-entries").
+    # A teacher that also lifts with the shoulder and pushes from 25% of the range takes the stage to the
+    # band's floor, no episode bringing a joint back into its band (configs/recommended_redundancy_floor.yaml);
+    # the chain retrained from it lost the smoothing stage's task keep on seed 0 (92%), so it is not this chain's.
     # Budget: 5 + 400 episodes of 600 steps + 249,600 PPO steps = 493k (the issue: <= 0.5M).
-    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12, shoulder_lift: true, limit_margin: 0.25}}
+    pretrain: {rounds: 4, episodes_per_round: 100, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}}
     timesteps: 240000
     env_options: {reward: {joint_limits: 1.0}}
     ppo: {gae_lambda: 0.99}        # fine-tuning stages: see the header

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from rs_panda_grasp import rollout
+from rs_panda_grasp.rewards import inside_band
 from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
 
 _JOINT_VEL = STATE_LAYOUT["joint_vel"]
@@ -116,8 +117,6 @@ class BandSteps:
 
 def band_steps(env) -> BandSteps:
     """A :class:`BandSteps` for ``env``'s episode, from its start (call it right after the reset)."""
-    from rs_panda_grasp.rewards import inside_band
-
     return BandSteps(inside_band(env._arm_qpos_view, env._joint_low, env._joint_high, env._joint_band))
 
 
