@@ -29,9 +29,14 @@ def distance_reward(distance: float, scale: float) -> float:
 
 def velocity_reward(ee_velocity: np.ndarray, distance: float, radius: float) -> float:
     """r_v = 1 - tanh(mean |v_ee|) over the 6 Cartesian components, only within ``radius`` of the object."""
+    return velocity_reward_of_mean(float(np.add.reduce(np.abs(ee_velocity))) / len(ee_velocity), distance, radius)
+
+
+def velocity_reward_of_mean(mean_abs_velocity: float, distance: float, radius: float) -> float:
+    """r_v from mean |v_ee| already computed (the task computes it with the step's other reductions)."""
     if distance >= radius:
         return 0.0
-    return 1.0 - math.tanh(float(np.add.reduce(np.abs(ee_velocity))) / len(ee_velocity))  # the mean, minus np.mean's wrapper
+    return 1.0 - math.tanh(mean_abs_velocity)
 
 
 def gripper_open_reward(grip_action: float) -> float:

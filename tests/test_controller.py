@@ -62,6 +62,59 @@ def test_torques_match_independent_computation(cube_env):
     assert np.any(np.abs(expected) > 1.0), "the check must exercise non-trivial torques"
 
 
+def _numpy_interval(law: JointVelocityLaw):
+    """The law's numpy path (``set_goal`` then ``step_physics``) in place of its compiled ``step_interval``."""
+
+    def interval(model, data, arm_action):
+        law.set_goal(arm_action)
+        law.step_physics(model, data)
+
+    return interval
+
+
+@pytest.mark.parametrize("task", ["PandaGraspCube", "PandaGraspAnyObjectObstacles"])
+def test_compiled_interval_is_the_numpy_path_bit_for_bit(make_env, task):
+    """controllers/compiled.py does the numpy path's operations in its order: same torques, same states, to the bit."""
+    compiled_env, numpy_env = make_env(task, seed=5), make_env(task, seed=5)
+    numpy_env._law.step_interval = _numpy_interval(numpy_env._law)
+    rng = np.random.default_rng(7)
+    contacts = 0
+    for t in range(300):
+        a = rng.uniform(-1, 1, 8)
+        a[:7] *= 1.5  # past the action range: the clip must agree too
+        o1, r1, *_ = compiled_env.step_vector(a)
+        o2, r2, *_ = numpy_env.step_vector(a)
+        d1, d2 = compiled_env._mj_data, numpy_env._mj_data
+        for name in ("qpos", "qvel", "ctrl", "qacc"):
+            assert np.array_equal(getattr(d1, name), getattr(d2, name)), f"{task}: {name} differs at step {t}"
+        assert np.array_equal(o1, o2) and r1 == r2, f"{task}: state or reward differs at step {t}"
+        assert np.array_equal(compiled_env._law.reference, numpy_env._law.reference)
+        contacts += d1.ncon
+    assert contacts > 0 and np.abs(compiled_env._mj_data.qvel[:7]).max() > 0.1, "the check must move the arm and touch"
+
+
+def test_compiled_torques_match_mj_mulM_on_random_states(cube_env):
+    """The kernel's walk over the sparse qM is MuJoCo's M v, and its clip numpy's: against the numpy path
+    (``compute``, with mj_mulM) on 200 random states, half of them with gains high enough to saturate."""
+    env = cube_env
+    m, d = env._mj_model, env._mj_data
+    rng = np.random.default_rng(11)
+    clipped = 0
+    for trial in range(200):
+        kv = PAPER_KV if trial % 2 else [400.0] * 7
+        numpy_law, compiled_law = (JointVelocityLaw(m, env._arm_dof, env._arm_act, n_substeps=1, kv=kv) for _ in range(2))
+        d.qpos[:7] = rng.uniform(m.jnt_range[:7, 0], m.jnt_range[:7, 1])
+        d.qvel[:7] = rng.normal(0.0, 1.0, 7)
+        mujoco.mj_forward(m, d)
+        action = rng.uniform(-1, 1, 7)
+        numpy_law.set_goal(action)
+        expected = numpy_law.compute(d, numpy_law.next_reference()).copy()
+        compiled_law.step_interval(m, d, action)  # one substep: its torques are computed before the physics step
+        np.testing.assert_array_equal(compiled_law.torques, expected)
+        clipped += int(np.any((expected == numpy_law.torque_low) | (expected == numpy_law.torque_high)))
+    assert clipped > 20, "the high gains must drive some torques into their limits"
+
+
 def test_applied_ctrl_is_the_law_output(cube_env):
     env = cube_env
     a = np.array([0.5, -0.5, 0.2, 0.3, -0.2, 0.4, 0.6, 1.0])

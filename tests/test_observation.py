@@ -1,10 +1,14 @@
 """The 46-dim state: each slice equals the MuJoCo quantity it names."""
 
+import math
+
 import mujoco
 import numpy as np
 from robosuite.wrappers import GymWrapper
 
+from rs_panda_grasp import rewards as R
 from rs_panda_grasp.tasks import GYM_WRAPPER_KEYS, STATE_DIM, STATE_LAYOUT
+from rs_panda_grasp.tasks.compiled import reward_inputs
 
 
 def _wxyz_to_xyzw(q):
@@ -102,3 +106,47 @@ def test_observation_dicts_are_the_current_state_at_every_step():
     finally:
         for env in (lean, gym_twin, generic):
             env.close()
+
+
+def _numpy_state(env) -> np.ndarray:
+    """The state as one numpy assignment per block (the code before tasks/compiled.py)."""
+    m, d = env._mj_model, env._mj_data
+    s, quat, vel6 = np.zeros(STATE_DIM), np.zeros(4), np.zeros(6)
+    q = d.qpos[env._arm_qpos]
+    s[0:7], s[7:14], s[14:21] = np.sin(q), np.cos(q), d.qvel[env._arm_dof]
+    s[21:23] = env._finger_qpos_view
+    site = env._grip_site
+    s[23:26] = d.site_xpos[site]
+    mujoco.mju_mat2Quat(quat, d.site_xmat[site])
+    s[26:29], s[29] = quat[1:], quat[0]
+    mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, vel6, 0)
+    s[30:33], s[33:36] = vel6[3:], vel6[:3]
+    body = env._object_body
+    s[36:39], s[39:42], s[42] = d.xpos[body], d.xquat[body][1:], d.xquat[body][0]
+    s[43:46] = d.site_xpos[site] - d.xpos[body]
+    return s
+
+
+def test_compiled_state_and_reward_inputs_are_numpys_bit_for_bit(make_env):
+    """tasks/compiled.py: the state, the band flags, the distance and both mean |.| equal the numpy code's to the bit."""
+    for task in ("PandaGraspCube", "PandaGraspAnyObject"):
+        env = make_env(task, seed=3)
+        rng = np.random.default_rng(4)
+        flagged = 0
+        for t in range(250):
+            env.step_vector(rng.uniform(-1.2, 1.2, 8))
+            s = env.state_vector()
+            assert np.array_equal(s, _numpy_state(env)), f"{task}: state differs at step {t}"
+            q, low, high, band = env._arm_qpos_view, env._joint_low, env._joint_high, env._joint_band
+            flags, distance, mean_qacc, mean_velocity, finite = reward_inputs(s, env._qacc_view, env._arm_qacc_view, q, low, high, band)
+            assert np.array_equal(flags, R.inside_band(q, low, high, band))
+            dx, dy, dz = s[43:46].tolist()
+            assert distance == math.sqrt(dx * dx + dy * dy + dz * dz)
+            assert mean_qacc == R.mean_abs(env._arm_qacc_view)
+            assert mean_velocity == R.mean_abs(s[30:36])
+            assert finite is bool(np.all(np.isfinite(env._qacc_view)))
+            flagged += int(flags.any())
+        assert flagged > 10, f"{task}: the check must see joints in their band"
+        bad = env._qacc_view.copy()
+        bad[-1] = np.inf
+        assert not reward_inputs(s, bad, env._arm_qacc_view, q, low, high, band)[4], "an infinite qacc must count as unstable"

@@ -39,6 +39,8 @@ from robosuite.controllers.composite.composite_controller import (
 )
 from robosuite.controllers.parts.controller import Controller
 
+from rs_panda_grasp.controllers import compiled
+
 #: The paper's proportional velocity gains, joints 1..7 (Section 4.1.1).
 PAPER_KV: tuple[float, ...] = (8.0, 7.0, 6.0, 4.0, 2.0, 0.5, 0.1)
 #: Reference joint velocity, rad/s, commanded by an action of +-1. The paper's actions
@@ -134,9 +136,15 @@ class JointVelocityLaw:
         self._bound: mujoco.MjData | None = None  # the data whose buffers the views below read
         self._ff_one = np.zeros(n)
         #: One policy interval's references and their friction feed-forward, a row per substep.
-        self._fractions = (np.arange(1, self.n_substeps + 1) / self.n_substeps)[:, None]
+        self._fractions = np.arange(1, self.n_substeps + 1) / self.n_substeps
         self._refs = np.zeros((self.n_substeps, n))
         self._ff = np.zeros((self.n_substeps, n))
+        # the sparse inertia's layout and the index arrays, as the compiled kernels read them
+        self._madr = model.dof_Madr.astype(np.int64)
+        self._parent = model.dof_parentid.astype(np.int64)
+        self._simple = model.dof_simplenum.astype(np.int64)
+        self._dof64 = self.dof.copy()
+        self._act64 = self.actuators.copy()
         #: Optional ``f(reference) -> reference`` applied at every physics tick (deploy_check's
         #: recorder and rate limiter); the interpolation then continues from what it returned.
         self.reference_hook: Callable[[np.ndarray], np.ndarray] | None = None
@@ -186,6 +194,7 @@ class JointVelocityLaw:
         self._vec_rows = self._vec[sel] if isinstance(sel, slice) else None
         self._mv_rows = self._mv[sel] if isinstance(sel, slice) else None
         self._bound = data
+        self._buffers = (data.qM, data.qvel, data.qfrc_bias, data.qfrc_passive, data.ctrl)
 
     def compute(self, data: mujoco.MjData, qdot_ref: np.ndarray) -> np.ndarray:
         """Torques for the current state; needs ``qM``, ``qfrc_bias`` and ``qfrc_passive`` current (mj_step1)."""
@@ -222,25 +231,36 @@ class JointVelocityLaw:
 
         ``mj_step1`` after the integration leaves kinematics, contacts, ``qM`` and ``qfrc_bias``
         current, so the next substep's torques need no extra ``mj_forward`` and observations are
-        never a substep stale. Right after ``set_goal`` (and with no reference hook) the interval's
-        references and their friction feed-forward are evaluated for all substeps at once: the same
-        numbers ``next_reference`` and ``compute`` give one substep at a time, in fewer numpy calls.
+        never a substep stale. This is the law's plain numpy form; ``step_interval`` is the same
+        arithmetic compiled, which the lean step path runs.
         """
         ctrl, act = data.ctrl, self._act_sel
-        if self.reference_hook is not None or self.substep != 0:
-            for _ in range(self.n_substeps):
-                ctrl[act] = self.compute(data, self.next_reference())
-                mujoco.mj_step2(model, data)
-                mujoco.mj_step1(model, data)
+        for _ in range(self.n_substeps):
+            ctrl[act] = self.compute(data, self.next_reference())
+            mujoco.mj_step2(model, data)
+            mujoco.mj_step1(model, data)
+
+    def step_interval(self, model: mujoco.MjModel, data: mujoco.MjData, arm_action: np.ndarray) -> None:
+        """``set_goal(arm_action)`` then ``step_physics``, with the arithmetic compiled (:mod:`.compiled`).
+
+        The same operations in the same order as the numpy path, so the same bits; the lean step
+        calls this. A reference hook (deploy_check) needs the numpy path, which this then takes.
+        """
+        if self.reference_hook is not None:
+            self.set_goal(arm_action)
+            self.step_physics(model, data)
             return
+        if data is not self._bound:
+            self._bind(data)
         refs, ff = self._refs, self._ff
-        np.multiply(self._fractions, self._step, out=refs)  # row k: (k + 1) / n of (goal - prev)
-        refs += self.ref_prev
-        np.divide(refs, self.friction_smoothing, out=ff)
-        np.tanh(ff, out=ff)
-        ff *= self.frictionloss
+        compiled.interval_goal(arm_action, self.max_joint_velocity, self.reference, self.ref_prev, self.ref_goal,
+                               self._step, self._fractions, self.friction_smoothing, refs, ff)
+        np.tanh(ff, out=ff)  # numpy's tanh, as the numpy path: libm's may differ in the last bit
+        qM, qvel, bias, passive, ctrl = self._buffers
         for k in range(self.n_substeps):
-            ctrl[act] = self._torques(data, refs[k], ff[k])
+            compiled.arm_torques(qM, self._madr, self._parent, self._simple, self._dof64, self._act64, self.kv, refs[k], ff[k],
+                                 self.frictionloss, qvel, bias, passive, self.torque_low, self.torque_high, self._vec, self._mv,
+                                 ctrl, self.torques)
             mujoco.mj_step2(model, data)
             mujoco.mj_step1(model, data)
         self.reference[:] = refs[-1]

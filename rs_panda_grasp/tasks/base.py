@@ -293,10 +293,9 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
     def _advance(self, action: np.ndarray) -> None:
         """One policy step of control and physics on the lean path."""
         d, law = self._mj_data, self._law
-        law.set_goal(action[:ARM_DOF])
         grip = min(1.0, max(-1.0, float(action[GRIPPER])))  # finger_targets, with its constants precomputed
         d.ctrl[self._finger_act] = self._finger_closed + (0.5 * (1.0 - grip)) * self._finger_span
-        law.step_physics(self._mj_model, d)
+        law.step_interval(self._mj_model, d, action[:ARM_DOF])  # set_goal + step_physics, compiled
         self._advance_scene()
 
     def _advance_scene(self) -> None:

@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 from robosuite.utils.observables import Observable, sensor
 
+from rs_panda_grasp.tasks import compiled
 from rs_panda_grasp.tasks import state as S
 from rs_panda_grasp.tasks.state import PROPRIO_KEYS, STATE_DIM, STATE_LAYOUT
 
@@ -97,25 +98,17 @@ class StateObservation:
 
     # ----------------------------------------------------------------- state
     def state_vector(self) -> np.ndarray:
-        """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``)."""
+        """The paper's 46-dim state from the current MuJoCo data (see ``STATE_LAYOUT``).
+
+        sin, cos and MuJoCo's own conversions run here; the copies into the vector, one compiled
+        call (``tasks/compiled.py``: the same numbers as one numpy assignment per block).
+        """
         s, quat, vel6 = self._state, self._quat_wxyz, self._vel6
         q = self._arm_qpos_view
         np.sin(q, out=s[S.SIN])
         np.cos(q, out=s[S.COS])
-        s[S.QVEL] = self._arm_qvel_view
-        s[S.FINGERS] = self._finger_qpos_view
-        eef = self._grip_xpos_view
-        s[S.EEF] = eef
         mujoco.mju_mat2Quat(quat, self._grip_xmat_view)
-        s[S.EEF_QUAT_XYZ] = quat[1:]
-        s[S.EEF_QUAT_W] = quat[0]
         mujoco.mj_objectVelocity(self._mj_model, self._mj_data, _SITE, self._grip_site, vel6, 0)
-        s[S.LINVEL] = vel6[3:]
-        s[S.ANGVEL] = vel6[:3]
-        obj = self._object_xpos_view
-        s[S.OBJECT] = obj
-        xq = self._object_xquat_view
-        s[S.OBJECT_QUAT_XYZ] = xq[1:]
-        s[S.OBJECT_QUAT_W] = xq[0]
-        np.subtract(eef, obj, out=s[S.TO_OBJECT])
+        compiled.assemble_state(s, self._arm_qvel_view, self._finger_qpos_view, self._grip_xpos_view, quat, vel6,
+                                self._object_xpos_view, self._object_xquat_view)
         return s

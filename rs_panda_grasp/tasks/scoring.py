@@ -12,7 +12,8 @@ import mujoco
 import numpy as np
 
 from rs_panda_grasp import rewards as R
-from rs_panda_grasp.tasks.state import ACTION_DIM, EEF_VELOCITY, GRIPPER, STATE_LAYOUT
+from rs_panda_grasp.tasks import compiled
+from rs_panda_grasp.tasks.state import ACTION_DIM, GRIPPER
 
 #: An object this far (m) above its rest height counts as lifted off its support: a collision of
 #: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
@@ -20,7 +21,6 @@ LIFTED_HEIGHT = 0.01
 
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL)
 _WARN_A, _WARN_B, _WARN_C = (int(w) for w in _WARNINGS)
-_TO_OBJECT = STATE_LAYOUT["gripper_to_object_pos"]
 
 
 class GraspScoring:
@@ -83,22 +83,21 @@ class GraspScoring:
         return float(self._object_xpos_view[2] - self.object_rest_z)
 
     def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
-        # a finite sum proves every qacc finite (MuJoCo flags |qacc| > 1e10 as BADQACC long before overflow)
-        unstable = self._count_warnings() > self._warning_count or not math.isfinite(float(np.add.reduce(self._qacc_view)))
         s = self.state_vector()
-        dx, dy, dz = s[_TO_OBJECT].tolist()
-        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        # the distance, the band flags, the two mean |.| and qacc's finiteness in one compiled call
+        near_limit, distance, mean_abs_qacc, mean_abs_velocity, qacc_finite = compiled.reward_inputs(
+            s, self._qacc_view, self._arm_qacc_view, self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band
+        )
+        unstable = self._count_warnings() > self._warning_count or not qacc_finite
         left, right = self.finger_contacts()
         height = self.object_height()
         grasped = left and right
         success = bool(grasped and height > self.lift_height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[GRIPPER])
-        near_limit = R.inside_band(self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band)
-        mean_abs_qacc = R.mean_abs(self._arm_qacc_view)
         collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
         r_d = R.distance_reward(distance, self.distance_scale)
-        r_v = R.velocity_reward(s[EEF_VELOCITY], distance, self.velocity_radius)
+        r_v = R.velocity_reward_of_mean(mean_abs_velocity, distance, self.velocity_radius)
         values = (  # in rewards.TERM_NAMES order
             r_d,  # reach_distance
             r_v,  # reach_velocity
