@@ -138,7 +138,8 @@ def test_compiled_state_and_reward_inputs_are_numpys_bit_for_bit(make_env):
             s = env.state_vector()
             assert np.array_equal(s, _numpy_state(env)), f"{task}: state differs at step {t}"
             q, low, high, band = env._arm_qpos_view, env._joint_low, env._joint_high, env._joint_band
-            flags, distance, mean_qacc, mean_velocity, finite = reward_inputs(s, env._qacc_view, env._arm_qacc_view, q, low, high, band)
+            flags = np.empty(7, dtype=bool)
+            distance, mean_qacc, mean_velocity, finite = reward_inputs(s, env._qacc_view, env._arm_qacc_view, q, low, high, band, flags)
             assert np.array_equal(flags, R.inside_band(q, low, high, band))
             dx, dy, dz = s[43:46].tolist()
             assert distance == math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -149,4 +150,4 @@ def test_compiled_state_and_reward_inputs_are_numpys_bit_for_bit(make_env):
         assert flagged > 10, f"{task}: the check must see joints in their band"
         bad = env._qacc_view.copy()
         bad[-1] = np.inf
-        assert not reward_inputs(s, bad, env._arm_qacc_view, q, low, high, band)[4], "an infinite qacc must count as unstable"
+        assert not reward_inputs(s, bad, env._arm_qacc_view, q, low, high, band, flags)[3], "an infinite qacc must count as unstable"

@@ -40,6 +40,7 @@ from rs_panda_grasp.controllers.joint_velocity import (
     index_or_slice,
     paper_controller_config,
 )
+from rs_panda_grasp.tasks import compiled
 from rs_panda_grasp.tasks.options import PAPER_PHYSICS_TIMESTEP, PAPER_Q0, TaskOptions
 from rs_panda_grasp.tasks.observation import StateObservation
 from rs_panda_grasp.tasks.scoring import LIFTED_HEIGHT, GraspScoring
@@ -293,8 +294,8 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
     def _advance(self, action: np.ndarray) -> None:
         """One policy step of control and physics on the lean path."""
         d, law = self._mj_data, self._law
-        grip = min(1.0, max(-1.0, float(action[GRIPPER])))  # finger_targets, with its constants precomputed
-        d.ctrl[self._finger_act] = self._finger_closed + (0.5 * (1.0 - grip)) * self._finger_span
+        # finger_targets, with its constants precomputed
+        compiled.set_finger_targets(self._ctrl_view, self._finger_act, self._finger_closed, self._finger_span, float(action[GRIPPER]))
         law.step_interval(self._mj_model, d, action[:ARM_DOF])  # set_goal + step_physics, compiled
         self._advance_scene()
 

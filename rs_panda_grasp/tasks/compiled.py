@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from rs_panda_grasp.tasks.state import STATE_LAYOUT
@@ -51,15 +50,23 @@ def _mean_abs(x):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def reward_inputs(s, qacc, arm_qacc, q, low, high, band):  # pragma: no cover - compiled
-    """(joints in their limit band, grip-object distance, mean |arm qddot|, mean |grip-site twist|, qacc finite)."""
+def reward_inputs(s, qacc, arm_qacc, q, low, high, band, near):  # pragma: no cover - compiled
+    """(grip-object distance, mean |arm qddot|, mean |grip-site twist|, qacc finite); ``near[j]``: joint j in its limit band."""
     dx, dy, dz = s[43], s[44], s[45]
     distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-    near = np.empty(q.shape[0], dtype=np.bool_)
     for j in range(q.shape[0]):
         near[j] = (q[j] - low[j]) < band[j] or (high[j] - q[j]) < band[j]
     finite = True
     for v in qacc:
         if not math.isfinite(v):
             finite = False
-    return near, distance, _mean_abs(arm_qacc), _mean_abs(s[30:36]), finite
+    return distance, _mean_abs(arm_qacc), _mean_abs(s[30:36]), finite
+
+
+@njit(cache=True, nogil=True)
+def set_finger_targets(ctrl, finger_act, closed, span, grip_action):  # pragma: no cover - compiled
+    """``ctrl[finger_act] = closed + (1 - a) / 2 * span``, ``a`` the gripper command clipped to [-1, 1] (finger_targets)."""
+    grip = min(1.0, max(-1.0, grip_action))
+    scale = 0.5 * (1.0 - grip)
+    for j in range(finger_act.shape[0]):
+        ctrl[finger_act[j]] = closed[j] + scale * span[j]

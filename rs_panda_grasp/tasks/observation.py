@@ -45,6 +45,7 @@ class StateObservation:
         self._object_xquat_view = d.xquat[self._object_body]
         self._warning_numbers = d.warning.number
         self._qacc_view = d.qacc
+        self._ctrl_view = d.ctrl  # the lean step writes the finger targets through it
         self._contact_code_list = self._contact_code.tolist()  # finger_contacts reads Python ints
         self._obstacle_list = self._is_obstacle.tolist()  # and obstacle_collision Python bools
         self._robot_list = self._is_robot.tolist()

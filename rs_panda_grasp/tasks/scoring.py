@@ -13,7 +13,7 @@ import numpy as np
 
 from rs_panda_grasp import rewards as R
 from rs_panda_grasp.tasks import compiled
-from rs_panda_grasp.tasks.state import ACTION_DIM, GRIPPER
+from rs_panda_grasp.tasks.state import ACTION_DIM, ARM_DOF, GRIPPER
 
 #: An object this far (m) above its rest height counts as lifted off its support: a collision of
 #: the *object* with an obstacle counts only then (the authors' code: success at about 1 cm up).
@@ -85,8 +85,9 @@ class GraspScoring:
     def _evaluate(self, action: np.ndarray) -> tuple[float, dict]:
         s = self.state_vector()
         # the distance, the band flags, the two mean |.| and qacc's finiteness in one compiled call
-        near_limit, distance, mean_abs_qacc, mean_abs_velocity, qacc_finite = compiled.reward_inputs(
-            s, self._qacc_view, self._arm_qacc_view, self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band
+        near_limit = np.empty(ARM_DOF, dtype=bool)  # info keeps it: a fresh array every step
+        distance, mean_abs_qacc, mean_abs_velocity, qacc_finite = compiled.reward_inputs(
+            s, self._qacc_view, self._arm_qacc_view, self._arm_qpos_view, self._joint_low, self._joint_high, self._joint_band, near_limit
         )
         unstable = self._count_warnings() > self._warning_count or not qacc_finite
         left, right = self.finger_contacts()
@@ -124,7 +125,7 @@ class GraspScoring:
             "grasped": grasped,
             "distance": distance,
             "object_height": height,
-            "joints_near_limit": near_limit,  # a fresh array every step
+            "joints_near_limit": near_limit,
             "mean_abs_qacc": mean_abs_qacc,
             "collision": collision is not None,
             "collision_pair": collision,
