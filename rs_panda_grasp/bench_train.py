@@ -147,11 +147,16 @@ def _torch_compile(model: Any) -> None:
     model.actor.action_log_prob = th.compile(model.actor.action_log_prob)
 
 
-def sac_rows(option: str, n_envs: int, steps: int) -> tuple[str, tuple[float, float] | str]:
-    """(row label, rates or why it could not run) of one SAC implementation at sac_base's update ratio."""
-    sac: dict[str, Any] = {"algo": "sac", "n_envs": n_envs, "sac": {"learning_starts": 1000}}
-    warmup = 1200  # past learning_starts: the first updates (torch.compile's and JAX's compilation) go untimed
-    where = f"DummyVecEnv x{n_envs}"  # at sac_base's update ratio: 1 gradient step per env step
+def sac_rows(option: str, n_envs: int, steps: int, train_freq: int = 1, gradient_steps: int = -1) -> tuple[str, tuple[float, float] | str]:
+    """(row label, rates or why it could not run) of one SAC implementation; by default at sac_base's
+    update ratio (``train_freq`` 1, ``gradient_steps`` -1: one gradient step per env step)."""
+    ratio = {"learning_starts": 1000, "train_freq": train_freq, "gradient_steps": gradient_steps}
+    sac: dict[str, Any] = {"algo": "sac", "n_envs": n_envs, "sac": ratio}
+    warmup = 1200 + n_envs * train_freq  # past learning_starts: the first updates (torch.compile's and JAX's compilation) go untimed
+    where = f"DummyVecEnv x{n_envs}"
+    if (train_freq, gradient_steps) != (1, -1):
+        per_update = n_envs * train_freq / (n_envs if gradient_steps == -1 else gradient_steps)
+        where += f", one update per {per_update:g} env steps"
     if option == "sb3":
         return f"SAC training (SB3), {where}", training_rate(sac, warmup, steps)
     if option == "sb3-fused":
@@ -292,6 +297,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sac-steps", type=int, default=2000, help="timed SAC steps")
     parser.add_argument("--sac-options", nargs="*", default=list(SAC_OPTIONS), choices=SAC_OPTIONS,
                         help="SAC implementations to measure (default: all)")
+    parser.add_argument("--sac-train-freq", type=int, default=1, help="SAC's train_freq (default: configs/sac_base.yaml's 1)")
+    parser.add_argument("--sac-gradient-steps", type=int, default=-1,
+                        help="SAC's gradient_steps (default: configs/sac_base.yaml's -1, one per env step collected)")
     parser.add_argument("--ppo-sbx", action="store_true", help="also measure SBX's PPO (JAX; the sbx extra)")
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
     parser.add_argument("--dagger-workers", type=int, nargs="*", default=[],
@@ -349,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
         report(f"PPO training, SubprocVecEnv x{n}, tanh-squashed", training_rate({"n_envs": n, "vec_env": "subproc"}, 1800, measured))
     for n in args.sac_envs:
         for option in args.sac_options:
-            report(*sac_rows(option, n, args.sac_steps))
+            report(*sac_rows(option, n, args.sac_steps, args.sac_train_freq, args.sac_gradient_steps))
     for workers in args.dagger_workers:
         report(f"DAgger, recommended base stage, {workers} worker process{'es' if workers > 1 else ''}",
                dagger_rate(workers, args.dagger_episodes))

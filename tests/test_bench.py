@@ -34,3 +34,14 @@ def test_bench_gym_path_row_beside_its_own_bound():
     results = bench.run(steps=300, tasks=["PandaGraspCube"], repeats=1)
     assert results["PandaGraspCube (gym path)"] > 0 and results["PandaGraspCube (raw mj_step bound)"] > 0
     assert results["PandaGraspCube (robosuite env.step, obs dict)"] > 0 and results["stock Lift OSC_POSE"] > 0
+
+
+def test_bench_train_sac_row_at_another_update_ratio(tmp_path):
+    """--sac-train-freq / --sac-gradient-steps measure SAC at a ratio other than sac_base's, and the row says which."""
+    out = tmp_path / "rows.json"
+    assert bench_train.main(["--env-steps", "300", "--ppo-envs", "--sac-envs", "2", "--sac-options", "sb3", "--sac-steps", "200",
+                             "--sac-train-freq", "2", "--sac-gradient-steps", "1", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())
+    sac = next(r for r in rows if r["row"].startswith("SAC training"))
+    assert sac["row"] == "SAC training (SB3), DummyVecEnv x2, one update per 4 env steps"
+    assert sac["steps_per_s"] > 0 and 0.0 < sac["of_env_only"] < 1.5
