@@ -143,8 +143,6 @@ class JointVelocityLaw:
         self._madr = model.dof_Madr.astype(np.int64)
         self._parent = model.dof_parentid.astype(np.int64)
         self._simple = model.dof_simplenum.astype(np.int64)
-        self._dof64 = self.dof.copy()
-        self._act64 = self.actuators.copy()
         #: Optional ``f(reference) -> reference`` applied at every physics tick (deploy_check's
         #: recorder and rate limiter); the interpolation then continues from what it returned.
         self.reference_hook: Callable[[np.ndarray], np.ndarray] | None = None
@@ -258,7 +256,7 @@ class JointVelocityLaw:
         np.tanh(ff, out=ff)  # numpy's tanh, as the numpy path: libm's may differ in the last bit
         qM, qvel, bias, passive, ctrl = self._buffers
         for k in range(self.n_substeps):
-            compiled.arm_torques(qM, self._madr, self._parent, self._simple, self._dof64, self._act64, self.kv, refs[k], ff[k],
+            compiled.arm_torques(qM, self._madr, self._parent, self._simple, self.dof, self.actuators, self.kv, refs[k], ff[k],
                                  self.frictionloss, qvel, bias, passive, self.torque_low, self.torque_high, self._vec, self._mv,
                                  ctrl, self.torques)
             mujoco.mj_step2(model, data)
