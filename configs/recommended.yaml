@@ -72,9 +72,6 @@ stages:
     # off the object's axis; the teacher (200 episodes) on the nominal cube with noise 194 -> 200, the
     # cube on R 192 -> 198; the base trained with it, seeds 0 / 1: nominal cube with noise 99.5% / 98%
     # (was 95% / 94%), cube on R 93% / 89.5% (was 90% / 92%); docs/measurements.md
-    # Faster on a new run: add workers: N (DAgger's episodes in N processes; 1.42-1.44x with 2 on this
-    # 2-core machine; two bases trained so lifted the 6 cm cube on R 93.5% / 88.5%, docs/measurements.md).
-    # The shipped runs used 1 (the default), the one setting that reproduces their DAgger exactly.
     # mean_rounds 4: the last 4 of the 8 DAgger rounds the policy acts by its mean (as evaluation runs it),
     # so DAgger labels the states the deterministic policy visits, among them those it stalls in.
     # 200 episodes from q0 (seeds 424242-424441), training seeds 0 / 1, 6 cm cube on R and nominal cube
@@ -84,7 +81,10 @@ stages:
     # 98.6%); three of four runs meet every base target with 4, two with 2. Kept at 4: the shipped chain
     # was trained with it (docs/measurements.md).
     # workers 2: DAgger's episodes in 2 processes (1.42-1.44x on 2 cores), each episode's noise from its
-    # own seed, so the dataset does not depend on the worker count.
+    # own seed, so the dataset does not depend on the worker count (for 2 or more). The shipped bases were
+    # trained with 2; workers 1 (the default) draws the noise from one stream, a different dataset. Before mean
+    # rounds, two bases trained with 2 workers lifted the 6 cm cube on R 93.5% / 88.5%, within the
+    # recipe's spread at the time (docs/measurements.md).
     # Not levers (docs/measurements.md): 1.2M PPO steps (6 cm cube on R, mean_rounds 2, seeds 0-3: 195 /
     # 194 / 185 / 189 of 200 against 190 / 189 / 199 / 196 at 300k); choosing the checkpoint on 100
     # episodes of the 6 cm cube on R (selection section); a sampling std of 0.1 instead of 0.22 (log_std

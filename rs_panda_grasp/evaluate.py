@@ -1,7 +1,7 @@
 """Evaluate a policy the way the paper reports it, episodes spread over processes.
 
     python -m rs_panda_grasp.evaluate CHECKPOINT [--env NAME] [--env-option key=value ...]
-        [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz]
+        [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz] [--perturb key=value ...]
 
 CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
 of ``scripted``, ``random``, ``zero``, ``limit_exit`` (the joint-limit floor the starts set). The deterministic policy runs with its saved
@@ -19,6 +19,9 @@ normalisation. Reported (and written as JSON):
 * how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or
   lifted above the success height without both finger pads on the object (a tilted grasp held by a
   finger's body: the paper's success, as robosuite's grasp check, counts the pads).
+
+``--perturb`` adds what a real cell departs from the training one by (command latency, object-position
+and velocity sensing errors, object mass, grasp friction; :mod:`rs_panda_grasp.perturbations`).
 
 Episode ``i`` uses seed ``seed + i`` whatever the number of workers, so results reproduce.
 """
@@ -178,22 +181,26 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
     return out
 
 
-def _worker(job: tuple[str, str, dict, list[int], bool]) -> list[dict]:
-    policy_spec, env_name, env_options, seeds, trace_first = job
+def _worker(job: tuple[str, str, dict, list[int], bool, dict]) -> list[dict]:
+    policy_spec, env_name, env_options, seeds, trace_first, perturb_options = job
     import torch
 
     torch.set_num_threads(1)
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.gym_env import make_task, split_options
+    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import load
     from rs_panda_grasp.threads import single_blas_thread
 
     policy = load(policy_spec)
+    perturbations = Perturbations.parse(perturb_options)
     _, warm = split_options(env_options)
     env = make_task(env_name, env_options)
+    perturbations.apply_dynamics(env)
     warm_start = warm if warm.probability > 0.0 else None
     with single_blas_thread():  # a teacher's (or scripted start's) numbers do not depend on the machine
-        results = [run_episode(env, policy, s, trace=(trace_first and i == 0), warm_start=warm_start) for i, s in enumerate(seeds)]
+        results = [run_episode(env, perturbations.wrap(policy, s), s, trace=(trace_first and i == 0), warm_start=warm_start)
+                   for i, s in enumerate(seeds)]
     env.close()
     return results
 
@@ -244,13 +251,20 @@ def evaluate(
     seed: int = 0,
     workers: int | None = None,
     trace: bool = False,
+    perturbations: dict | None = None,
 ) -> dict[str, Any]:
-    """Evaluate ``policy_spec`` on ``env_name`` (default: the checkpoint's env) over ``episodes`` seeds."""
+    """Evaluate ``policy_spec`` on ``env_name`` (default: the checkpoint's env) over ``episodes`` seeds.
+
+    ``perturbations``: :class:`~rs_panda_grasp.perturbations.Perturbations` by name (latency, sensing
+    errors, object mass, grasp friction); checked here, before any worker starts.
+    """
     from rs_panda_grasp.gym_env import split_options, task_class
+    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import load
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
+    perturb = Perturbations.parse(perturbations)
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
     # the policy's task options; a training warm start is not carried over (only an explicit one runs)
     options = split_options(getattr(probe, "env_options", {}))[0] if env_name is None else {}
@@ -261,7 +275,9 @@ def evaluate(
     workers = max(1, min(workers or min(2, os.cpu_count() or 1), episodes))
     seeds = [seed + i for i in range(episodes)]
     chunks = [seeds[i::workers] for i in range(workers)]
-    jobs = [(policy_spec, env_name, options, chunk, trace and k == 0) for k, chunk in enumerate(chunks)]
+    if perturb.changes_dynamics and options.get("hard_reset"):
+        raise ValueError("dynamics perturbations need hard_reset=False: a hard reset rebuilds the model every episode")
+    jobs = [(policy_spec, env_name, options, chunk, trace and k == 0, perturb.as_dict()) for k, chunk in enumerate(chunks)]
     t0 = time.perf_counter()
     if workers == 1:
         parts = [_worker(jobs[0])]
@@ -275,6 +291,7 @@ def evaluate(
         "checkpoint": policy_spec,
         "env": env_name,
         "env_options": options,
+        "perturbations": perturb.as_dict(),
         "seed": seed,
         "workers": workers,
         "wall_seconds": elapsed,
@@ -332,7 +349,8 @@ def _format(result: dict) -> str:
     return "\n".join(
         [
             f"{result['checkpoint']} on {result['env']} "
-            + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward"),
+            + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward")
+            + "".join(f"\n  perturbed          {k}={v}" for k, v in result.get("perturbations", {}).items()),
             _success_line(result),
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
             f"  steps with success {result['mean_success_steps']:.1f} per episode",
@@ -357,11 +375,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--trace", help="also save joint velocities and torques of the first episode (.npz)")
+    parser.add_argument("--perturb", action="append", metavar="KEY=VALUE",
+                        help="a departure from the training cell, repeatable (rs_panda_grasp/perturbations.py): action_delay, "
+                             "object_position_noise, object_position_bias, joint_velocity_noise, object_mass_scale, grasp_friction_scale")
     args = parser.parse_args(argv)
     try:
         result = evaluate(
             args.checkpoint, args.env, parse_env_options(args.env_option), args.episodes, args.seed,
-            args.workers, trace=bool(args.trace),
+            args.workers, trace=bool(args.trace), perturbations=parse_env_options(args.perturb, what="perturbation"),
         )
     except (FileNotFoundError, ValueError, TypeError) as error:
         print(f"error: {error}", file=sys.stderr)

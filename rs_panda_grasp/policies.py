@@ -201,14 +201,14 @@ def load(spec: str) -> Policy:
     return CheckpointPolicy(path)
 
 
-def parse_env_options(items: list[str] | None) -> dict:
+def parse_env_options(items: list[str] | None, what: str = "env option") -> dict:
     """``key=value`` pairs from the command line; values parsed as YAML (numbers, lists, mappings)."""
     import yaml
 
     options: dict = {}
     for item in items or []:
         if "=" not in item:
-            raise ValueError(f"env option {item!r} must look like key=value")
+            raise ValueError(f"{what} {item!r} must look like key=value")
         key, value = item.split("=", 1)
         options[key.strip()] = yaml.safe_load(value)
     return options

@@ -1,0 +1,112 @@
+"""A policy's success under each departure a real cell brings, one table: is it ready to leave simulation?
+
+    python -m rs_panda_grasp.stress POLICY [--env NAME] [--env-option key=value ...] [--episodes 200]
+        [--seed 424242] [--workers 2] [--conditions NAME ...] [--out DIR]
+
+Runs :func:`rs_panda_grasp.evaluate.evaluate` once per condition of :data:`CONDITIONS` (the
+unperturbed cell first, then one perturbation at a time, :mod:`rs_panda_grasp.perturbations`), all
+on the same episode seeds, so every row differs from the first by its perturbation alone. Prints a
+markdown table (successes, 95% Wilson interval, the change against the unperturbed row, how the
+failures failed) and, with ``--out``, writes each condition's evaluation JSON and ``stress.md``
+there. Exit status 2 on bad input, before anything runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from rs_panda_grasp.evaluate import FAILURE_KINDS, evaluate
+from rs_panda_grasp.perturbations import Perturbations
+
+#: The standard conditions, each one perturbation (name -> options). The latencies are 1, 2 and 5
+#: policy steps (4, 8, 20 ms); a wired camera gives millimetres of jitter and a calibration
+#: error of a centimetre; the Panda's differentiated encoder velocities ~0.05 rad/s of noise; a
+#: payload 2-4x the 6 cm cube's 0.216 kg; pads a tenth as grippy.
+CONDITIONS: dict[str, dict[str, Any]] = {
+    "none": {},
+    "delay_4ms": {"action_delay": 1},
+    "delay_8ms": {"action_delay": 2},
+    "delay_20ms": {"action_delay": 5},
+    "object_jitter_2mm": {"object_position_noise": 0.002},
+    "object_jitter_5mm": {"object_position_noise": 0.005},
+    "object_offset_5mm": {"object_position_bias": 0.005},
+    "object_offset_10mm": {"object_position_bias": 0.01},
+    "velocity_noise_0.05": {"joint_velocity_noise": 0.05},
+    "mass_x2": {"object_mass_scale": 2.0},
+    "mass_x4": {"object_mass_scale": 4.0},
+    "friction_x0.1": {"grasp_friction_scale": 0.1},
+}
+
+
+def _failures(result: dict) -> str:
+    counts = result.get("failures") or {}
+    return ", ".join(f"{kind.replace('_', ' ')} {counts[kind]}" for kind in FAILURE_KINDS if counts.get(kind)) or "-"
+
+
+def table(results: dict[str, dict]) -> str:
+    """Markdown: one row per condition, the change in successes against the ``none`` row."""
+    base = results.get("none")
+    lines = ["| condition | perturbation | success | 95% CI | vs none | failures |", "|---|---|---|---|---|---|"]
+    for name, r in results.items():
+        lo, hi = r["success_rate_ci95"]
+        delta = "" if base is None or name == "none" else f"{r['successes'] - base['successes']:+d}"
+        spec = ", ".join(f"{k}={v}" for k, v in r["perturbations"].items()) or "-"
+        lines.append(f"| {name} | {spec} | {r['successes']}/{r['episodes']} | {100 * lo:.0f}-{100 * hi:.0f}% | {delta} | {_failures(r)} |")
+    return "\n".join(lines)
+
+
+def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed: int, workers: int | None,
+           conditions: list[str], out: Path | None, log=print) -> dict[str, dict]:
+    """Evaluate ``policy`` under each named condition; returns condition -> evaluation result."""
+    from rs_panda_grasp.files import atomic_write_json
+
+    results: dict[str, dict] = {}
+    for name in conditions:
+        result = evaluate(policy, env, dict(env_options), episodes, seed, workers, perturbations=CONDITIONS[name])
+        result.pop("trace", None)
+        results[name] = result
+        log(f"{name:<22} {result['successes']}/{result['episodes']} ({result['wall_seconds']:.0f} s)")
+        if out is not None:
+            atomic_write_json(out / f"{name}.json", result, make_parents=True)
+    return results
+
+
+def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
+
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.stress", description=__doc__.splitlines()[0])
+    parser.add_argument("policy", help="checkpoint path, exported .onnx/.pt, or a built-in policy (as evaluate)")
+    add_rollout_arguments(parser, episodes=200, seed=424242)
+    parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
+    parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="NAME",
+                        help=f"which conditions (default all): {', '.join(CONDITIONS)}")
+    parser.add_argument("--out", type=Path, help="write each condition's evaluation JSON and stress.md here")
+    args = parser.parse_args(argv)
+    unknown = [c for c in args.conditions if c not in CONDITIONS]
+    try:
+        if unknown:
+            raise ValueError(f"unknown condition(s) {', '.join(unknown)}; valid: {', '.join(CONDITIONS)}")
+        if args.json:
+            raise ValueError("stress writes one JSON per condition: use --out DIR instead of --json")
+        for name in args.conditions:
+            Perturbations.parse(CONDITIONS[name])
+        results = stress(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.workers,
+                         args.conditions, args.out)
+    except (FileNotFoundError, ValueError, TypeError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    first = next(iter(results.values()))
+    options = " ".join(f"{k}={v}" for k, v in first["env_options"].items() if k != "reward")
+    text = (f"{args.policy} on {first['env']} {options}; {args.episodes} episodes per row, seeds {args.seed}-"
+            f"{args.seed + args.episodes - 1}, the same in every row\n\n{table(results)}\n")
+    print("\n" + text)
+    if args.out is not None:
+        (args.out / "stress.md").write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
