@@ -1,9 +1,12 @@
-import json, sys
-sys.path.insert(0, "/work/main")
+"""The README's stress table from the three stress runs beside this file (python docs/results/stress/combine.py)."""
+import json, os, sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 from rs_panda_grasp.stress import CONDITIONS
-dirs = {"smoothing": "/tmp/stress/s0_smoothing", "obstacles": "/tmp/stress/s0_obstacles"}
-print("| condition | perturbation | seed 0 smoothing stage | seed 0 obstacle stage |")
-print("|---|---|---|---|")
+import os
+HERE = os.path.dirname(os.path.abspath(__file__))
+dirs = {k: os.path.join(HERE, k) for k in ("s0_smoothing", "s0_obstacles", "s1_obstacles")}
+print("| condition | perturbation | seed 0 smoothing stage | seed 0 obstacle stage | seed 1 obstacle stage |")
+print("|---|---|---|---|---|")
 for name in CONDITIONS:
     cells = []
     spec = ", ".join(f"`{k}={v}`" for k, v in CONDITIONS[name].items()) or "-"
