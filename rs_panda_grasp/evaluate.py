@@ -275,8 +275,7 @@ def evaluate(
     workers = max(1, min(workers or min(2, os.cpu_count() or 1), episodes))
     seeds = [seed + i for i in range(episodes)]
     chunks = [seeds[i::workers] for i in range(workers)]
-    if perturb.changes_dynamics and options.get("hard_reset"):
-        raise ValueError("dynamics perturbations need hard_reset=False: a hard reset rebuilds the model every episode")
+    perturb.check_hard_reset(bool(options.get("hard_reset", False)))  # before any worker starts
     jobs = [(policy_spec, env_name, options, chunk, trace and k == 0, perturb.as_dict()) for k, chunk in enumerate(chunks)]
     t0 = time.perf_counter()
     if workers == 1:

@@ -108,6 +108,11 @@ class Perturbations:
             return policy
         return PerturbedPolicy(policy, self, np.random.default_rng([STREAM, seed]))
 
+    def check_hard_reset(self, hard_reset: bool) -> None:
+        """Dynamics perturbations scale the live model, which a hard reset rebuilds from XML every episode."""
+        if self.changes_dynamics and hard_reset:
+            raise ValueError("dynamics perturbations need hard_reset=False: a hard reset rebuilds the model every episode")
+
     def apply_dynamics(self, task: PandaGraspEnv) -> None:
         """Scale the object bodies' mass and inertia and the grasp's friction in ``task``'s model, once.
 
@@ -116,8 +121,7 @@ class Perturbations:
         """
         if not self.changes_dynamics:
             return
-        if task.hard_reset:
-            raise ValueError("dynamics perturbations need hard_reset=False: a hard reset rebuilds the model every episode")
+        self.check_hard_reset(task.hard_reset)
         m = task._mj_model
         bodies = object_bodies(task)
         m.body_mass[bodies] *= self.object_mass_scale

@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.evaluate import FAILURE_KINDS, evaluate
-from rs_panda_grasp.perturbations import Perturbations
 
 #: The standard conditions, each one perturbation (name -> options). The latencies are 1, 2 and 5
 #: policy steps (4, 8, 20 ms); a wired camera gives millimetres of jitter and a calibration
@@ -91,8 +90,6 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"unknown condition(s) {', '.join(unknown)}; valid: {', '.join(CONDITIONS)}")
         if args.json:
             raise ValueError("stress writes one JSON per condition: use --out DIR instead of --json")
-        for name in args.conditions:
-            Perturbations.parse(CONDITIONS[name])
         results = stress(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.workers,
                          args.conditions, args.out)
     except (FileNotFoundError, ValueError, TypeError) as error:
