@@ -252,6 +252,33 @@ def test_warm_start_keeps_the_moments_but_learns_at_this_stages_rate(tiny_run):
     assert_same(model.policy.optimizer.state_dict()["state"], moments, "moments after the rate update")
 
 
+def test_annealed_learning_rate_runs_from_its_start_to_its_final_value_and_is_saved_with_the_model(tmp_path):
+    """ppo.learning_rate_final: each update's rate falls linearly with the steps done, the last update
+    runs at the final rate, and the schedule is saved in model.zip, so a resume (PPO.load) continues it."""
+    config = {**TINY, "run": "annealed", "stages": [
+        {"name": "base", "timesteps": 300, "ppo": {"learning_rate": 3.0e-4, "learning_rate_final": 3.0e-5}}]}
+    path = write_config(tmp_path, config)
+    seen_rates: list[float] = []
+    real_train = PPO.train
+
+    def train(self):
+        real_train(self)
+        seen_rates.append(self.policy.optimizer.param_groups[0]["lr"])
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(PPO, "train", train)
+        assert main([str(path), "--runs-dir", str(tmp_path / "runs"), "--no-progress"]) == 0
+    # 3 rollouts of 100 steps over 300: after rollout k, progress_remaining = 1 - k / 3
+    expected = [3.0e-4 + (k / 3) * (3.0e-5 - 3.0e-4) for k in (1, 2, 3)]
+    assert seen_rates == pytest.approx(expected, rel=1e-9)
+    model, _, _ = load_policy(tmp_path / "runs" / "annealed" / "base")
+    assert model.lr_schedule(1.0) == pytest.approx(3.0e-4) and model.lr_schedule(-0.1) == pytest.approx(3.0e-5)
+    constant = write_config(tmp_path, {**TINY, "run": "constant", "stages": [{"name": "base", "timesteps": 100}]})
+    assert main([str(constant), "--runs-dir", str(tmp_path / "runs"), "--no-progress"]) == 0
+    model, _, _ = load_policy(tmp_path / "runs" / "constant" / "base")
+    assert model.lr_schedule(1.0) == model.lr_schedule(0.0) == pytest.approx(3.0e-4)  # the default: constant
+
+
 def test_rerun_skips_finished_stages_and_refuses_changed_config(tiny_run, tmp_path, capsys):
     config, runs, run = tiny_run
     stamps = {p: p.stat().st_mtime_ns for p in run.rglob("*") if p.is_file()}

@@ -8,6 +8,7 @@ from typing import Any
 
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.save_util import load_from_zip_file, recursive_setattr
+from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from rs_panda_grasp.training.algorithms import activation_class, algorithm_class
@@ -25,7 +26,9 @@ def algo_kwargs(stage: Stage) -> dict[str, Any]:
     activation = activation_class(pol.activation)
     common = {"seed": cfg.seed, "device": cfg.device, "verbose": 0}
     if stage.algo == "ppo":
-        kwargs = {k: v for k, v in params.items() if k not in ("rollout_steps", "n_steps")}
+        kwargs = {k: v for k, v in params.items() if k not in ("rollout_steps", "n_steps", "learning_rate_final")}
+        if params.get("learning_rate_final") is not None:
+            kwargs["learning_rate"] = learning_rate_schedule(params["learning_rate"], params["learning_rate_final"])
         policy_kwargs = {
             "net_arch": {"pi": list(pol.pi), "vf": list(pol.vf)},
             "activation_fn": activation,
@@ -42,6 +45,12 @@ def algo_kwargs(stage: Stage) -> dict[str, Any]:
     policy_kwargs = {"net_arch": {"pi": list(pol.pi), "qf": list(pol.qf)}, "activation_fn": activation}
     params = {k: v for k, v in params.items() if k != "backend"}  # sb3 here; sbx: training/sac_sbx.py
     return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, **params, **common}
+
+
+def learning_rate_schedule(start: float, final: float) -> LinearSchedule:
+    """``start`` at the stage's first update to ``final`` at its last, held there if a rollout overshoots
+    ``timesteps``. SB3 drives it by ``num_timesteps / total``, so a resumed stage continues the same line."""
+    return LinearSchedule(start, final, end_fraction=1.0)
 
 
 def load_weights(model: BaseAlgorithm, model_zip: Path) -> None:

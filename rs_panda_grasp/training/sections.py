@@ -67,6 +67,9 @@ class PPOSection:
     one, ~260 samples), and 15 epochs x 4 = 60 gradient steps per rollout."""
 
     learning_rate: float = option(3.0e-4, C.positive(), "Adam's step size")
+    learning_rate_final: float | None = option(None, C.optional(C.positive()), "null: a constant step size; a number: "
+                                               "annealed linearly from learning_rate to it over the stage's timesteps "
+                                               "(CleanRL's anneal_lr), so the last rollouts move the weights least")
     rollout_steps: int = option(PAPER_ROLLOUT_STEPS, C.integer(2), "steps per rollout, summed over all envs")
     n_steps: int | None = option(None, C.optional(C.integer(1)), "steps per env per rollout (null: rollout_steps / n_envs)")
     batch_size: int = option(512, C.integer(2), "minibatch size")
