@@ -18,7 +18,9 @@ normalisation. Reported (and written as JSON):
 * time to first lift: seconds from the start to the first successful step (successful episodes);
 * how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or
   lifted above the success height without both finger pads on the object (a tilted grasp held by a
-  finger's body: the paper's success, as robosuite's grasp check, counts the pads).
+  finger's body: the paper's success, as robosuite's grasp check, counts the pads);
+* on a mixed scene (``PandaGraspAnyObject``), the object each episode drew and the successes and
+  failure kinds per object (``per_object``).
 
 ``--perturb`` adds what a real cell departs from the training one by (command latency, object-position
 and velocity sensing errors, object mass, grasp friction; :mod:`rs_panda_grasp.perturbations`).
@@ -39,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from rs_panda_grasp import rollout
+from rs_panda_grasp.evaluate_format import format_percent, format_result
 from rs_panda_grasp.rewards import inside_band
 from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
 
@@ -128,7 +131,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
 
     ``warm_start`` (a :class:`~rs_panda_grasp.gym_env.ScriptedWarmStart`) only when asked for explicitly.
     """
-    start = []
+    start, family = [], []  # family: the object a mixed scene drew (None on a one-object task)
     band: list[BandSteps] = []
     per_joint = np.zeros(ARM_DOF)
     sums = {"qacc": 0.0, "dtau": 0.0, "collision": 0, "grasped": False, "max_height": -math.inf}
@@ -139,6 +142,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         if warm_start is not None:
             warm_start(task)
         start.append(start_fingerprint(task))
+        family.append(getattr(task, "active_family", None))
         band.append(band_steps(task))
 
     def on_step(step) -> None:
@@ -176,6 +180,8 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
         "time_to_first_lift": None if first is None else (first + 1) * env.control_timestep,
         "failure": failure_kind(episode.success, sums["grasped"], sums["max_height"], env.lift_height),
     }
+    if family[0] is not None:
+        out["object"] = family[0]
     if trace:
         out["trace"] = {"joint_velocity": np.array(qvel_trace), "torque": np.array(tau_trace)}
     return out
@@ -240,7 +246,21 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         # the band's steps caused by a joint coming back into it (BandSteps); the starts force the rest
         out["joint_limit_reentry_step_percent"] = 100.0 * float(np.mean([e["band_reentry_fraction"] for e in episodes]))
         out["episodes_reentering_band"] = int(sum(e["band_reentry_fraction"] > 0 for e in episodes))
+    if n and all("object" in e for e in episodes):  # a mixed scene: which objects the misses are on
+        out["per_object"] = per_object(episodes)
     return out
+
+
+def per_object(episodes: list[dict]) -> dict[str, dict[str, Any]]:
+    """Episodes, successes and failure kinds for each object a mixed scene drew, in name order."""
+    table: dict[str, dict[str, Any]] = {}
+    for e in sorted(episodes, key=lambda e: e["object"]):
+        row = table.setdefault(e["object"], {"episodes": 0, "successes": 0, "failures": dict.fromkeys(FAILURE_KINDS, 0)})
+        row["episodes"] += 1
+        row["successes"] += int(e["success"])
+        if e.get("failure"):
+            row["failures"][e["failure"]] += 1
+    return table
 
 
 def evaluate(
@@ -302,68 +322,6 @@ def evaluate(
     return result
 
 
-def format_percent(rate: float) -> str:
-    """A rate as a percentage with one decimal where it has one (199/200 is 99.5%, not a rounded 100%)."""
-    text = f"{100 * rate:.1f}"
-    return text[:-2] if text.endswith(".0") else text
-
-
-def _success_line(result: dict) -> str:
-    lo, hi = result["success_rate_ci95"]
-    n, k = result["distinct_episodes"], result["distinct_successes"]
-    if result["episodes"] == 1:
-        return f"  success            1 episode: {'succeeds' if k else 'fails'}"
-    if n == 1:
-        outcome = "succeeds" if k else "fails"
-        return (f"  success            1 distinct start ({result['episodes']} identical episodes): {outcome}; "
-                "no interval from one trial (randomise the env: object_xy_range, joint_noise)")
-    line = f"  success            {result['successes']}/{result['episodes']} = {format_percent(result['success_rate'])}% "
-    if n < result["episodes"]:
-        line += f"(only {n} distinct episodes, {k} successful; 95% CI over them {100 * lo:.0f}-{100 * hi:.0f}%)"
-    else:
-        line += f"(95% CI {100 * lo:.0f}-{100 * hi:.0f}%)"
-    return line
-
-
-def _failure_lines(result: dict) -> list[str]:
-    counts = result.get("failures") or {}
-    if not any(counts.values()):
-        return []
-    return ["  failures           " + ", ".join(f"{kind.replace('_', ' ')} {n}" for kind, n in counts.items() if n)]
-
-
-def _band_line(result: dict) -> str:
-    line = f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps"
-    if "joint_limit_reentry_step_percent" not in result:  # a result written before the split
-        return line
-    reentry = result["joint_limit_reentry_step_percent"]
-    start = result["joint_limit_step_percent"] - reentry
-    return (line + f": {start:.1f}% while a joint that started in it has not left yet, {reentry:.1f}% with a joint "
-            f"back in it ({result['episodes_reentering_band']} of {result['episodes']} episodes)")
-
-
-def _format(result: dict) -> str:
-    lo, hi = result["success_rate_ci95"]
-    lift = result["time_to_first_lift_mean_s"]
-    return "\n".join(
-        [
-            f"{result['checkpoint']} on {result['env']} "
-            + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward")
-            + "".join(f"\n  perturbed          {k}={v}" for k, v in result.get("perturbations", {}).items()),
-            _success_line(result),
-            f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
-            f"  steps with success {result['mean_success_steps']:.1f} per episode",
-            _band_line(result),
-            f"  mean |qddot|       {result['mean_abs_qacc']:.3f} rad/s^2",
-            f"  torque smoothness  {result['torque_smoothness']:.4f} N m per step",
-            f"  collisions         {result['collision_steps']} steps, {result['episodes_with_collision']} episodes",
-            f"  first lift         {'-' if lift is None else f'{lift:.2f} s'}",
-            *_failure_lines(result),
-            f"  ({result['wall_seconds']:.1f} s on {result['workers']} worker(s))",
-        ]
-    )
-
-
 def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.files import atomic_write_json
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
@@ -387,7 +345,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return 2
     trace = result.pop("trace", None)
-    print(_format(result))
+    print(format_result(result))
     if args.json:
         atomic_write_json(args.json, result, make_parents=True)
     if args.trace and trace is not None:

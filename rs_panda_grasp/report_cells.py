@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from rs_panda_grasp.evaluate import format_percent
+from rs_panda_grasp.evaluate_format import format_percent
 from rs_panda_grasp.report_runs import Stage
 
 #: Evaluation seeds start here: training draws its episodes from seeds 0-15 (one stream per env),

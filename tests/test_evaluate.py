@@ -5,7 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from rs_panda_grasp.evaluate import evaluate, format_percent, main, summarise, wilson_interval
+from rs_panda_grasp.evaluate import evaluate, main, summarise, wilson_interval
+from rs_panda_grasp.evaluate_format import format_percent
 from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.scripted import nominal_hand_rotation
 
@@ -69,9 +70,9 @@ def test_failures_are_told_apart_and_counted():
     result = evaluate("zero", "PandaGraspCube", {"horizon": 30, "object_xy_range": [0.02, 0.02]}, episodes=2, seed=5, workers=1)
     assert [e["failure"] for e in result["per_episode"]] == ["never_grasped"] * 2
     assert result["failures"] == {"never_grasped": 2, "grasped_not_lifted": 0, "lifted_without_both_pads": 0}
-    from rs_panda_grasp.evaluate import _format
+    from rs_panda_grasp.evaluate_format import format_result
 
-    assert "  failures           never grasped 2" in _format(result).splitlines()
+    assert "  failures           never grasped 2" in format_result(result).splitlines()
     scripted = evaluate("scripted", "PandaGraspCube", {"horizon": 600}, episodes=1, seed=5, workers=1)
     assert scripted["successes"] == 1 and scripted["per_episode"][0]["failure"] is None and not any(scripted["failures"].values())
 
@@ -219,3 +220,32 @@ def test_a_policy_that_drives_a_joint_into_its_band_is_counted_as_re_entering(ma
     summary = summarise([episode, run_episode(env, _DriveJoint(joint, +1.0), seed=0)])
     assert summary["episodes_reentering_band"] == 1
     assert summary["joint_limit_reentry_step_percent"] == pytest.approx(50.0 * episode["band_reentry_fraction"])
+
+
+def test_a_mixed_scene_reports_each_episodes_object_and_the_successes_per_object():
+    """On PandaGraspAnyObject each episode records the object its seed drew (checked against a reset of
+    the task with that seed), and the per-object counts add up to the totals and name the misses."""
+    from rs_panda_grasp.evaluate_format import format_result
+    from rs_panda_grasp.gym_env import make_task
+    from rs_panda_grasp.rollout import reset_episode
+
+    options = {"horizon": 20, "object_xy_range": [0.02, 0.02]}
+    result = evaluate("zero", "PandaGraspAnyObject", options, episodes=8, seed=11, workers=1)
+    env = make_task("PandaGraspAnyObject", options)
+    drawn = []
+    for seed in range(11, 19):
+        reset_episode(env, seed)
+        drawn.append(env.active_family)
+    env.close()
+    assert [e["object"] for e in result["per_episode"]] == drawn
+    assert len(set(drawn)) > 1  # 8 seeds draw more than one of the four objects
+    table = result["per_object"]
+    assert sorted(table) == sorted(set(drawn))
+    assert {name: row["episodes"] for name, row in table.items()} == {name: drawn.count(name) for name in set(drawn)}
+    assert sum(row["successes"] for row in table.values()) == result["successes"] == 0
+    assert all(row["failures"]["never_grasped"] == row["episodes"] for row in table.values())
+    lines = format_result(result).splitlines()
+    for name, row in table.items():
+        assert f"  object {name:<11} 0/{row['episodes']} = 0%, never grasped {row['episodes']}" in lines
+    cube = evaluate("zero", "PandaGraspCube", options, episodes=2, seed=11, workers=1)
+    assert "per_object" not in cube and "object" not in cube["per_episode"][0]  # one-object tasks: nothing added
