@@ -7,7 +7,7 @@ Runs :func:`rs_panda_grasp.evaluate.evaluate` once per condition of :data:`CONDI
 unperturbed cell first, then one perturbation at a time, :mod:`rs_panda_grasp.perturbations`), all
 on the same episode seeds, so every row differs from the first by its perturbation alone. Prints a
 markdown table (successes, 95% Wilson interval, the change against the unperturbed row, how the
-failures failed) and, with ``--out``, writes each condition's evaluation JSON and ``stress.md``
+failures failed and, on a mixed scene, each object's successes) and, with ``--out``, writes each condition's evaluation JSON and ``stress.md``
 there. Exit status 2 on bad input, before anything runs.
 """
 
@@ -45,15 +45,24 @@ def _failures(result: dict) -> str:
     return ", ".join(f"{kind.replace('_', ' ')} {counts[kind]}" for kind in FAILURE_KINDS if counts.get(kind)) or "-"
 
 
+def _per_object(result: dict) -> str:
+    rows = result.get("per_object") or {}
+    return ", ".join(f"{name} {row['successes']}/{row['episodes']}" for name, row in rows.items()) or "-"
+
+
 def table(results: dict[str, dict]) -> str:
-    """Markdown: one row per condition, the change in successes against the ``none`` row."""
+    """Markdown: one row per condition, the change in successes against the ``none`` row; on a mixed
+    scene a last column with each object's successes (which object a perturbation costs)."""
     base = results.get("none")
-    lines = ["| condition | perturbation | success | 95% CI | vs none | failures |", "|---|---|---|---|---|---|"]
+    mixed = any("per_object" in r for r in results.values())
+    lines = ["| condition | perturbation | success | 95% CI | vs none | failures |" + (" per object |" if mixed else ""),
+             "|---|---|---|---|---|---|" + ("---|" if mixed else "")]
     for name, r in results.items():
         lo, hi = r["success_rate_ci95"]
         delta = "" if base is None or name == "none" else f"{r['successes'] - base['successes']:+d}"
         spec = ", ".join(f"{k}={v}" for k, v in r["perturbations"].items()) or "-"
-        lines.append(f"| {name} | {spec} | {r['successes']}/{r['episodes']} | {100 * lo:.0f}-{100 * hi:.0f}% | {delta} | {_failures(r)} |")
+        lines.append(f"| {name} | {spec} | {r['successes']}/{r['episodes']} | {100 * lo:.0f}-{100 * hi:.0f}% | {delta} | "
+                     f"{_failures(r)} |" + (f" {_per_object(r)} |" if mixed else ""))
     return "\n".join(lines)
 
 

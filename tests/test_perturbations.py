@@ -177,3 +177,26 @@ def test_stress_table_compares_each_condition_with_the_unperturbed_cell(tmp_path
     capsys.readouterr()
     assert stress_main(["scripted", "--conditions", "none", "gravity_x2"]) == 2
     assert "unknown condition(s) gravity_x2; valid: none, delay_4ms" in capsys.readouterr().err
+
+
+def test_stress_table_adds_the_successes_per_object_on_a_mixed_scene():
+    """Built from evaluate's summaries: the per-object column appears only when the results carry
+    per_object (a mixed scene), and names each object's successes in the row's own numbers."""
+    from rs_panda_grasp.evaluate import summarise
+    from rs_panda_grasp.stress import table
+
+    def episode(obj, success, seed):
+        return {"seed": seed, "start": str(seed), "success": success, "return": float(seed), "success_steps": 0,
+                "near_limit_fraction": 0.0, "near_limit_fraction_per_joint": [0.0] * 7, "mean_abs_qacc": 0.0,
+                "torque_smoothness": 0.0, "collision_steps": 0, "time_to_first_lift": None,
+                "failure": None if success else "never_grasped", **({"object": obj} if obj else {})}
+
+    none = {**summarise([episode("cube", True, 1), episode("cylinder", True, 2), episode("cube", True, 3)]), "perturbations": {}}
+    slip = {**summarise([episode("cube", False, 1), episode("cylinder", True, 2), episode("cube", True, 3)]),
+            "perturbations": {"grasp_friction_scale": 0.1}}
+    text = table({"none": none, "friction_x0.1": slip})
+    assert text.splitlines()[0].endswith("| failures | per object |")
+    assert "| none | - | 3/3 |" in text and text.splitlines()[2].endswith("| - | cube 2/2, cylinder 1/1 |")
+    assert text.splitlines()[3].endswith("| -1 | never grasped 1 | cube 1/2, cylinder 1/1 |")
+    one = {**summarise([episode(None, True, 1)]), "perturbations": {}}
+    assert "per object" not in table({"none": one})  # a one-object task: the columns as before
