@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 
 from rs_panda_grasp import rollout
-from rs_panda_grasp.evaluate_format import format_percent, format_result
+from rs_panda_grasp.evaluate_format import format_result
 from rs_panda_grasp.rewards import inside_band
 from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
 

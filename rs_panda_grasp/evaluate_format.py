@@ -3,6 +3,7 @@ episodes, the failure kinds, and a mixed scene's successes per object."""
 
 from __future__ import annotations
 
+
 def format_percent(rate: float) -> str:
     """A rate as a percentage with one decimal where it has one (199/200 is 99.5%, not a rounded 100%)."""
     text = f"{100 * rate:.1f}"
@@ -52,7 +53,6 @@ def _band_line(result: dict) -> str:
 
 def format_result(result: dict) -> str:
     """The result of :func:`rs_panda_grasp.evaluate.evaluate` as the command prints it."""
-    lo, hi = result["success_rate_ci95"]
     lift = result["time_to_first_lift_mean_s"]
     return "\n".join(
         [

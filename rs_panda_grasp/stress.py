@@ -7,8 +7,8 @@ Runs :func:`rs_panda_grasp.evaluate.evaluate` once per condition of :data:`CONDI
 unperturbed cell first, then one perturbation at a time, :mod:`rs_panda_grasp.perturbations`), all
 on the same episode seeds, so every row differs from the first by its perturbation alone. Prints a
 markdown table (successes, 95% Wilson interval, the change against the unperturbed row, how the
-failures failed and, on a mixed scene, each object's successes) and, with ``--out``, writes each condition's evaluation JSON and ``stress.md``
-there. Exit status 2 on bad input, before anything runs.
+failures failed and, on a mixed scene, each object's successes) and, with ``--out``, writes each
+condition's evaluation JSON and ``stress.md`` there. Exit status 2 on bad input, before anything runs.
 """
 
 from __future__ import annotations
