@@ -117,10 +117,13 @@ stages:
     # 100 episodes: 96/100, mean |qddot| 0.297, torque smoothness 0.061. The whole arm lifting at 0.16 m/s
     # towards 0.2 m (this stage's teacher before): 95/100, 0.341, 0.062; the teacher before that: 99/100,
     # 0.444, 0.087. PPO alone from the base moved |qddot| 0.682 -> 0.669.
-    # Smoothness weight 4.0 (0.5 elsewhere): from the teacher's clone PPO trades smoothness for lifts,
+    # Smoothness weight 3.0 (0.5 elsewhere): from the teacher's clone PPO trades smoothness for lifts,
     # and the weight sets the rate. Any object on R, 200 episodes (seeds 424242-424441), training seeds
-    # 0 / 1, mean |qddot| as a share of the base's: 2.0: 198/200 47.9%, 195/200 50.2%; 4.0: 195/200
-    # 46.3%, 193/200 47.6%; the clone itself (seed 0, 100 episodes): 88/100, 45%. From the previous
+    # 0 / 1, mean |qddot| as a share of the base's: 2.0: 198/200 47.9%, 195/200 50.2% (over 50%);
+    # 3.0: 196/200 47.0%, 195/200 47.6%; 4.0: 195/200 46.3%, 193/200 47.6%, and its shipped runs (until
+    # 2026-12-20) 197/200 48.4%, 190/200 47.3% (seed 1 over 1,000 episodes: 92.0%); the clone itself
+    # (seed 0, 100 episodes): 88/100, 45%. 3.0 lifts as 2.0 does and is as smooth as 4.0
+    # (docs/measurements.md, "A smoothness weight of 3.0"). From the previous
     # teacher's clone (100 episodes): 0.5: 98/100 0.361, 97/100 0.380; 2.0: 100/100 0.349, 96/100 0.362;
     # 4.0 (seed 0): 92/100 0.346; 8.0 (seed 0, last weights): 86/100 0.360 (docs/measurements.md).
     pretrain:
@@ -129,7 +132,7 @@ stages:
       teacher:
         {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
     timesteps: 240000
-    env_options: {reward: {joint_limits: 1.0, smoothness: 4.0}}
+    env_options: {reward: {joint_limits: 1.0, smoothness: 3.0}}
     ppo: {gae_lambda: 0.99}
     normalize: {update: false}
   - name: obstacles

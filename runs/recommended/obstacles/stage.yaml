@@ -25,8 +25,8 @@ scripted_start_final: null
 save_replay_buffer: true
 select: best
 showcase: false
-ppo: {learning_rate: 0.0001, rollout_steps: 19200, n_steps: null, batch_size: 2400,
-  n_epochs: 5, gamma: 0.99, gae_lambda: 0.99, clip_range: 0.2, clip_range_vf: null,
+ppo: {learning_rate: 0.0001, learning_rate_final: null, rollout_steps: 19200, n_steps: null,
+  batch_size: 2400, n_epochs: 5, gamma: 0.99, gae_lambda: 0.99, clip_range: 0.2, clip_range_vf: null,
   normalize_advantage: true, ent_coef: 0.0, vf_coef: 0.5, max_grad_norm: 0.5, target_kl: 0.02}
 sac: {learning_rate: 0.0003, buffer_size: 100000, learning_starts: 10000, batch_size: 512,
   tau: 0.005, gamma: 0.99, train_freq: 1, gradient_steps: -1, ent_coef: auto, target_entropy: -8.0,

@@ -7,7 +7,7 @@ env_options:
   joint_noise: 0.02
   reward: {reach_distance: 0.6, reach_velocity: 0.3, reach_gripper_open: 0.1, lift_distance: 1.0,
     lift_velocity: 1.0, lift_gripper_close: 0.1, lift_contact: 0.5, lift_success: 2.0,
-    lift_height: 2.0, joint_limits: 1.0, smoothness: 4.0}
+    lift_height: 2.0, joint_limits: 1.0, smoothness: 3.0}
 algo: ppo
 timesteps: 240000
 seed: 1
@@ -23,8 +23,8 @@ scripted_start_final: null
 save_replay_buffer: true
 select: best
 showcase: false
-ppo: {learning_rate: 0.0001, rollout_steps: 19200, n_steps: null, batch_size: 2400,
-  n_epochs: 5, gamma: 0.99, gae_lambda: 0.99, clip_range: 0.2, clip_range_vf: null,
+ppo: {learning_rate: 0.0001, learning_rate_final: null, rollout_steps: 19200, n_steps: null,
+  batch_size: 2400, n_epochs: 5, gamma: 0.99, gae_lambda: 0.99, clip_range: 0.2, clip_range_vf: null,
   normalize_advantage: true, ent_coef: 0.0, vf_coef: 0.5, max_grad_norm: 0.5, target_kl: 0.02}
 sac: {learning_rate: 0.0003, buffer_size: 100000, learning_starts: 10000, batch_size: 512,
   tau: 0.005, gamma: 0.99, train_freq: 1, gradient_steps: -1, ent_coef: auto, target_entropy: -8.0,
