@@ -82,6 +82,9 @@ class ScriptedGrasp:
     #: its top edge and the grasp 2 cm too high, which slips at the lift.
     descend_funnel: float = 0.0
     funnel_tolerance: float = 0.004
+    #: The funnel's floor is at most this many m above the grasp point (0: ``approach_height``). At the
+    #: approach height's cap a hand still 2 cm off the 6 cm cube's axis comes down onto its top edge.
+    funnel_ceiling: float = 0.0
     #: The funnel applies to objects at least this tall: the 6 cm cube's top edge catches a lagging
     #: finger (1 cm of clearance a side); on the 3 cm cylinder and the lying screwdriver the funnel made
     #: the fingers start closing above the object (cylinder on R: 197 -> 180 of 200 lifts).
@@ -244,7 +247,7 @@ class ScriptedGrasp:
             target = np.array([*self.target_xy, obj[2] - self.grasp_depth])
             if self.descend_funnel > 0.0 and self._object_height_m() >= self.funnel_min_object_height:
                 off_axis = max(float(np.linalg.norm(grip[:2] - self.target_xy)) - self.funnel_tolerance, 0.0)
-                floor = target[2] + min(self.descend_funnel * off_axis, self.approach_height)
+                floor = target[2] + min(self.descend_funnel * off_axis, self.funnel_ceiling or self.approach_height)
                 target[2] = max(target[2], min(floor, grip[2]))
             if np.linalg.norm(target - grip) < 0.008 and not self.stateless:
                 self.stage, self.counter = "close", 0

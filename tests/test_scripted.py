@@ -61,6 +61,41 @@ def test_descent_funnel_leaves_short_objects_alone():
     np.testing.assert_array_equal(straight, funnel)
 
 
+def test_funnel_ceiling_holds_a_hand_off_the_cubes_axis_above_its_top_edge():
+    # seed 424244, the 6 cm cube on R: the smoothing stage's teacher starts down 9 cm off the cube's axis
+    # and, with the funnel's floor capped at the 3 cm approach height, comes down still 2 cm off it; a
+    # fingertip lands on the top edge and tips the cube. A higher ceiling holds the hand until it is over.
+    teacher = {"descend_funnel": 4.0, "approach_height": 0.03, "descend_cone": 0.6, "max_speed": 0.25,
+               "brake_deceleration": 2.0, "joint_acceleration_limit": 4.0}
+
+    def tipped_before_grasp(**extra) -> bool:
+        env = make_task("PandaGraspCube", {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02})
+        env.reset()
+        script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True, limit_push=2.0, **teacher, **extra)
+        rest, seen = None, {"tipped": False}
+
+        def watch(step) -> None:
+            nonlocal rest
+            z = float(env._mj_data.xpos[env._object_body][2])
+            rest = z if rest is None else rest
+            if not all(env.finger_contacts()) and script.stage in ("approach", "descend"):
+                seen["tipped"] |= z - rest > 0.005
+
+        class Teacher:
+            def reset(self, task) -> None:
+                script.reset(task)
+
+            def __call__(self, obs: np.ndarray) -> np.ndarray:
+                return script(obs)
+
+        rollout.run_episode(env, Teacher(), 424244, on_step=watch)
+        env.close()
+        return seen["tipped"]
+
+    assert tipped_before_grasp()
+    assert not tipped_before_grasp(funnel_ceiling=0.08)
+
+
 def test_cylinder_stays_on_the_table_when_a_fingertip_presses_it():
     # Seed 424251 at the nominal spot: the first fingertip to touch the cylinder pressed it into the table
     # under robosuite's cylinder solref (0.01, 0.5): 18 mm deep at ~0 N, and it tipped out of the grasp.
