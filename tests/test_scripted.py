@@ -69,26 +69,20 @@ def test_funnel_ceiling_holds_a_hand_off_the_cubes_axis_above_its_top_edge():
                "brake_deceleration": 2.0, "joint_acceleration_limit": 4.0}
 
     def tipped_before_grasp(**extra) -> bool:
+        from rs_panda_grasp.policies import TeacherPolicy
+
         env = make_task("PandaGraspCube", {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02})
-        env.reset()
-        script = ScriptedGrasp(hold_rotation=nominal_hand_rotation(env), stateless=True, limit_push=2.0, **teacher, **extra)
+        policy = TeacherPolicy(limit_push=2.0, **teacher, **extra)  # stateless, holding q0's hand rotation
         rest, seen = None, {"tipped": False}
 
         def watch(step) -> None:
             nonlocal rest
             z = float(env._mj_data.xpos[env._object_body][2])
             rest = z if rest is None else rest
-            if not all(env.finger_contacts()) and script.stage in ("approach", "descend"):
+            if not all(env.finger_contacts()) and policy.script.stage in ("approach", "descend"):
                 seen["tipped"] |= z - rest > 0.005
 
-        class Teacher:
-            def reset(self, task) -> None:
-                script.reset(task)
-
-            def __call__(self, obs: np.ndarray) -> np.ndarray:
-                return script(obs)
-
-        rollout.run_episode(env, Teacher(), 424244, on_step=watch)
+        rollout.run_episode(env, policy, 424244, on_step=watch)
         env.close()
         return seen["tipped"]
 
