@@ -30,6 +30,7 @@ import numpy as np
 
 from rs_panda_grasp.rollout import Policy
 from rs_panda_grasp.tasks.base import PandaGraspEnv
+from rs_panda_grasp.tasks.dynamics import object_bodies
 from rs_panda_grasp.tasks.state import ACTION_DIM, GRIPPER, STATE_LAYOUT
 
 _OBJECT_POS = STATE_LAYOUT["object_pos"]
@@ -126,24 +127,8 @@ class Perturbations:
         bodies = object_bodies(task)
         m.body_mass[bodies] *= self.object_mass_scale
         m.body_inertia[bodies] *= self.object_mass_scale
-        grasp = np.isin(m.geom_bodyid, bodies) | finger_geoms(task)
-        m.geom_friction[grasp, 0] *= self.grasp_friction_scale
         mujoco.mj_setConst(m, task._mj_data)  # the derived masses and the solver's inverse weights
-
-
-def object_bodies(task: PandaGraspEnv) -> np.ndarray:
-    """Ids of every body of the scene's graspable objects (all four candidates in the any-object scenes)."""
-    m = task._mj_model
-    objects = list(getattr(task, "candidates", {}).values()) or [task.object]
-    roots = [task.sim.model.body_name2id(obj.root_body) for obj in objects]
-    return np.flatnonzero(np.isin(m.body_rootid, roots) & (np.arange(m.nbody) > 0))
-
-
-def finger_geoms(task: PandaGraspEnv) -> np.ndarray:
-    """Mask of the gripper's finger geoms, pads included (whatever ``contact_geoms`` counts as touching)."""
-    geoms = task.robots[0].gripper["right"].important_geoms
-    names = [*geoms["left_finger"], *geoms["right_finger"], *geoms["left_fingerpad"], *geoms["right_fingerpad"]]
-    return task._geom_mask(names)
+        task.grasp_friction.scale_nominal(self.grasp_friction_scale)  # composes with a per-episode draw
 
 
 class PerturbedPolicy:

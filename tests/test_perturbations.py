@@ -7,7 +7,8 @@ import pytest
 from rs_panda_grasp import rollout
 from rs_panda_grasp.evaluate import evaluate, main
 from rs_panda_grasp.gym_env import make_task
-from rs_panda_grasp.perturbations import HOLD_ACTION, Perturbations, PerturbedPolicy, finger_geoms, object_bodies
+from rs_panda_grasp.perturbations import HOLD_ACTION, Perturbations, PerturbedPolicy
+from rs_panda_grasp.tasks.dynamics import finger_geoms, object_bodies
 from rs_panda_grasp.policies import ScriptedPolicy
 from rs_panda_grasp.tasks.state import ACTION_DIM, STATE_DIM, STATE_LAYOUT
 

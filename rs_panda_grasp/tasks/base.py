@@ -41,6 +41,7 @@ from rs_panda_grasp.controllers.joint_velocity import (
     paper_controller_config,
 )
 from rs_panda_grasp.tasks import compiled
+from rs_panda_grasp.tasks.dynamics import GraspFriction, grasp_geoms
 from rs_panda_grasp.tasks.options import PAPER_PHYSICS_TIMESTEP, PAPER_Q0, TaskOptions
 from rs_panda_grasp.tasks.observation import StateObservation
 from rs_panda_grasp.tasks.scoring import LIFTED_HEIGHT, GraspScoring
@@ -64,7 +65,7 @@ __all__ = [
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
 _OPTION_ATTRIBUTES = (
-    "object_xy", "object_offset", "object_xy_range", "joint_noise", "distance_scale", "velocity_radius", "lift_switch_distance",
+    "object_xy", "object_offset", "object_xy_range", "joint_noise", "grasp_friction_range", "distance_scale", "velocity_radius", "lift_switch_distance",
     "lift_height", "joint_limit_tolerance", "contact_geoms", "terminate_on_success", "lean_step", "physics_timestep", "initial_qpos",
 )
 
@@ -95,6 +96,7 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         self._controller_params = opts.controller_params()
         self._configure_extra(**extra)
         self._law: JointVelocityLaw | None = None
+        self._grasp_friction: GraspFriction | None = None
         self._last_info: dict[str, Any] = {}
         super().__init__(
             robots=["Panda"],
@@ -256,6 +258,16 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         d.ctrl[self._finger_act] = finger_targets(-1.0, self._finger_ctrl_low, self._finger_ctrl_high)
         self._warning_count = self._count_warnings()
         self._last_info = {}
+        if self.grasp_friction_range is not None:  # last: every other draw of the start is as without it
+            low, high = np.log(self.grasp_friction_range)
+            self.grasp_friction.set_scale(math.exp(self.rng.uniform(low, high)))
+
+    @property
+    def grasp_friction(self) -> GraspFriction:
+        """The grasp's friction in the live model (built again if a hard reset rebuilt the model)."""
+        if self._grasp_friction is None or self._grasp_friction.model is not self._mj_model:
+            self._grasp_friction = GraspFriction(self._mj_model, grasp_geoms(self))
+        return self._grasp_friction
 
     def advance_unscored(self, action: np.ndarray) -> None:
         """One policy step of control and physics before the episode's first step: not counted, not scored.

@@ -56,6 +56,11 @@ class TaskOptions:
     #: q_i = q0_i + u_i * joint_noise * (high_i - low_i), u_i ~ U(-1, 1) independently per joint,
     #: then clipped to stay 1e-3 rad inside the joint limits.
     joint_noise: float = 0.0
+    #: (lo, hi): each episode scales the sliding friction of the objects' and the fingers' geoms by a
+    #: factor drawn log-uniformly in [lo, hi], to train for a cell whose pads and objects are not the
+    #: model's (the stress test's ``grasp_friction_scale`` is one such factor). Drawn after every other
+    #: draw of the episode, so the starts are those without it. None: the model's friction.
+    grasp_friction_range: Any = None
     #: Term name -> weight (see :mod:`rs_panda_grasp.rewards`); None: the paper's baseline.
     reward: Mapping[str, float] | None = None
     #: s in r_d = 1 - tanh(s d). 10 (the authors' code): with the paper's s = 1, r_d changes by only
@@ -142,6 +147,7 @@ class TaskOptions:
         if isinstance(noise, bool) or not isinstance(noise, (int, float)) or not 0.0 <= noise < 0.5:
             raise ValueError(f"joint_noise must be a fraction of the joint range in [0, 0.5), got {noise!r}")
         self.joint_noise = float(noise)
+        self.grasp_friction_range = _friction_range_option(self.grasp_friction_range)
         self.reward = R.validate_weights(R.BASELINE_WEIGHTS if self.reward is None else self.reward)
         for name in ("distance_scale", "velocity_radius", "lift_switch_distance", "lift_height"):
             value = getattr(self, name)
@@ -180,3 +186,23 @@ def _xy_option(name: str, value: Any) -> np.ndarray:
     if arr.shape != (2,) or not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be two finite numbers (x, y) in metres, got {value!r}")
     return arr
+
+
+#: The smallest factor ``grasp_friction_range`` accepts: below a hundredth the scripted grasp drops even the cube.
+MIN_GRASP_FRICTION_SCALE = 0.01
+
+
+def _friction_range_option(value: Any) -> tuple[float, float] | None:
+    """Parse ``grasp_friction_range``: None, or (lo, hi) factors with 0.01 <= lo <= hi."""
+    if value is None:
+        return None
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = np.array([np.nan])
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)) or not MIN_GRASP_FRICTION_SCALE <= arr[0] <= arr[1]:
+        raise ValueError(
+            f"grasp_friction_range must be None or two factors (lo, hi) on the model's friction with "
+            f"{MIN_GRASP_FRICTION_SCALE} <= lo <= hi, got {value!r}"
+        )
+    return float(arr[0]), float(arr[1])

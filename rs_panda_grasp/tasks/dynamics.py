@@ -1,0 +1,59 @@
+"""The grasp's dynamics that a real cell changes: which bodies are the objects, which geoms grip, and their friction.
+
+A real Panda's pads and a real cell's objects do not have the model's friction. The stress test scales it
+once for a whole evaluation (``perturbations.grasp_friction_scale``); the task option
+``grasp_friction_range`` draws a factor per episode, so that a policy can be trained for the range. Both
+act on the same geoms through :class:`GraspFriction`, and compose: the per-episode draw multiplies
+whatever the perturbation has made the nominal.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def object_bodies(task: Any) -> np.ndarray:
+    """Ids of every body of the scene's graspable objects (all four candidates in the any-object scenes)."""
+    m = task._mj_model
+    objects = list(getattr(task, "candidates", {}).values()) or [task.object]
+    roots = [task.sim.model.body_name2id(obj.root_body) for obj in objects]
+    return np.flatnonzero(np.isin(m.body_rootid, roots) & (np.arange(m.nbody) > 0))
+
+
+def finger_geoms(task: Any) -> np.ndarray:
+    """Mask of the gripper's finger geoms, pads included (whatever ``contact_geoms`` counts as touching)."""
+    geoms = task.robots[0].gripper["right"].important_geoms
+    names = [*geoms["left_finger"], *geoms["right_finger"], *geoms["left_fingerpad"], *geoms["right_fingerpad"]]
+    return task._geom_mask(names)
+
+
+def grasp_geoms(task: Any) -> np.ndarray:
+    """Mask of every geom of a finger-object contact: the objects' and the fingers'.
+
+    MuJoCo gives a contact the larger sliding friction of its two geoms, so both sides must scale
+    together (the pads' 2.0 would otherwise mask an object made more slippery).
+    """
+    return np.isin(task._mj_model.geom_bodyid, object_bodies(task)) | finger_geoms(task)
+
+
+class GraspFriction:
+    """The sliding friction of the grasp's geoms in one MuJoCo model, as a factor on their nominal values."""
+
+    def __init__(self, model: Any, mask: np.ndarray) -> None:
+        self.model = model
+        self.mask = mask
+        self.nominal = model.geom_friction[mask, 0].copy()
+        #: The factor in force now (1: the nominal friction).
+        self.scale = 1.0
+
+    def set_scale(self, scale: float) -> None:
+        """Make the grasp's friction ``scale`` times the nominal (sliding friction needs no ``mj_setConst``)."""
+        self.scale = float(scale)
+        self.model.geom_friction[self.mask, 0] = self.nominal * self.scale
+
+    def scale_nominal(self, factor: float) -> None:
+        """Multiply the nominal friction itself by ``factor`` (an evaluation's perturbation), keeping the scale."""
+        self.nominal = self.nominal * float(factor)
+        self.set_scale(self.scale)
