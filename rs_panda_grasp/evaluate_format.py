@@ -41,6 +41,12 @@ def _object_lines(result: dict) -> list[str]:
             for name, row in rows.items()]
 
 
+def _friction_lines(result: dict) -> list[str]:
+    rows = result.get("per_friction") or {}
+    return [f"  grasp friction x{name:<7} {row['successes']}/{row['episodes']} = {format_percent(row['successes'] / row['episodes'])}%"
+            for name, row in rows.items()]
+
+
 def _band_line(result: dict) -> str:
     line = f"  joint-limit band   {result['joint_limit_step_percent']:.1f}% of steps"
     if "joint_limit_reentry_step_percent" not in result:  # a result written before the split
@@ -69,6 +75,7 @@ def format_result(result: dict) -> str:
             f"  first lift         {'-' if lift is None else f'{lift:.2f} s'}",
             *_failure_lines(result),
             *_object_lines(result),
+            *_friction_lines(result),
             f"  ({result['wall_seconds']:.1f} s on {result['workers']} worker(s))",
         ]
     )

@@ -5,6 +5,8 @@ import pytest
 import robosuite
 
 from rs_panda_grasp import rollout
+from rs_panda_grasp.evaluate import evaluate, summarise
+from rs_panda_grasp.evaluate_format import format_result
 from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.perturbations import Perturbations
 from rs_panda_grasp.policies import ScriptedPolicy
@@ -83,3 +85,21 @@ def test_the_draw_reaches_the_physics():
     assert a.success and a.ret == b.ret and a.success_steps == b.success_steps
     same.close()
     plain.close()
+
+
+def test_evaluate_records_each_episodes_factor_and_groups_successes_by_it():
+    options = {"horizon": 30, "grasp_friction_range": [0.05, 1.0]}
+    result = evaluate("zero", "PandaGraspCube", options, episodes=3, seed=11, workers=1)
+    env = make_task("PandaGraspCube", options)
+    for episode in result["per_episode"]:
+        rollout.reset_episode(env, episode["seed"])
+        assert episode["grasp_friction_scale"] == env.grasp_friction.scale
+    env.close()
+    assert sum(row["episodes"] for row in result["per_friction"].values()) == 3
+    assert "grasp friction x" in format_result(result)
+    assert "per_friction" not in evaluate("zero", "PandaGraspCube", {"horizon": 30}, episodes=1, workers=1)
+    # the bins: a tenth to a fifth, a fifth to a half, a half and up; successes counted in each
+    made = [dict(e, grasp_friction_scale=f, success=w) for e, f, w in
+            zip(result["per_episode"] * 2, (0.1, 0.19, 0.2, 0.49, 0.5, 1.0), (True, False, True, True, False, False))]
+    assert summarise(made)["per_friction"] == {
+        "<0.2": {"episodes": 2, "successes": 1}, "0.2-0.5": {"episodes": 2, "successes": 2}, ">=0.5": {"episodes": 2, "successes": 0}}
