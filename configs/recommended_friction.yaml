@@ -24,15 +24,27 @@ defaults:
   checkpoint_every: 100000
   eval_episodes: 30
   select: best
-  pretrain:
-    rounds: 4
-    episodes_per_round: 100
-    teacher:
-      {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+  pretrain: {rounds: 4, episodes_per_round: 100}
   timesteps: 240000
 stages:
   - name: smoothing
     start_from: runs/recommended/redundancy
+    pretrain:
+      teacher: &smoothing_teacher
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
   - name: smoothing_seed1
     start_from: runs/recommended/seed_1/redundancy
     seed: 1
+    pretrain: {teacher: *smoothing_teacher}
+  - name: obstacles
+    start_from: smoothing
+    # configs/recommended.yaml's obstacle stage (its teacher, scene, objects, weights, budget and selection), from
+    # the friction-trained smoothing stage above, with the same per-episode friction.
+    env: PandaGraspAnyObjectObstacles
+    pretrain:
+      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+    env_options:
+      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+      obstacle_probability: 0.75
+      reward: {smoothness: 0.5, collision: 5.0}
+    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
