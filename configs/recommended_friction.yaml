@@ -1,13 +1,19 @@
 # The smoothing stage trained for an unknown grasp friction: configs/recommended.yaml's smoothing stage with
 # the objects' and the fingers' sliding friction scaled every episode by a factor drawn log-uniformly in
-# [0.1, 1] (task option grasp_friction_range), from each shipped redundancy stage, training seeds 0 and 1.
+# [0.1, 1] (task option grasp_friction_range), and the teacher's descent funnel capped 4 cm above the grasp
+# point (funnel_ceiling 0.04), from each shipped redundancy stage, training seeds 0 and 1.
 #   python -m rs_panda_grasp.curriculum configs/recommended_friction.yaml   (needs runs/recommended/redundancy,
-#   runs/recommended/seed_1/redundancy)
-# Why: the stress test's tenth of the grasp friction took the shipped smoothing stage on R from 196/200 to
-# 153/200 (the cylinder 24/56, every miss grasped and not lifted), while its own teacher lifts 58/60 there
-# (evaluate "teacher:..." --perturb grasp_friction_scale=0.1, 60 episodes, seeds 424242+): the loss is the
-# policy's, which never saw a slippery grasp. A real cell's pads and objects are not the model's.
-# Everything else is the recommended stage's: the same teacher, weights, budget (493k env steps) and selection.
+#   runs/recommended/seed_1/redundancy; output, shipped: runs/recommended_friction/)
+# Why: the stress test's tenth of the grasp friction took the shipped smoothing stages on R from 196 / 195 of
+# 200 to 153 / 135 (every miss grasped and not lifted, the cylinder worst), while their own teacher lifts
+# 58/60 there (evaluate "teacher:..." --perturb grasp_friction_scale=0.1, 60 episodes): the loss is the
+# policy's, which never met a slippery grasp. A real cell's pads and objects are not the model's.
+# Measured, any object on R, 200 episodes (seeds 424242-424441), seeds 0 / 1, at the model's friction, 0.3x
+# and 0.1x (docs/results/friction/, README "Training for the friction"): shipped 196 / 195, 185 / 180,
+# 153 / 135; this config 196 / 192, see the README for the rest; the same without the funnel ceiling
+# (docs/results/friction/first/) 177 / 190, 181 / 190, 168 / 158: it lost the 6 cm cube at the model's
+# friction (seed 0 43/60), tipped over by the descent, which the ceiling keeps off its edge.
+# Everything else is the recommended stage's: the teacher otherwise, weights, budget (493k env steps), selection.
 run: recommended_friction
 defaults:
   env: PandaGraspAnyObject
@@ -31,20 +37,8 @@ stages:
     start_from: runs/recommended/redundancy
     pretrain:
       teacher: &smoothing_teacher
-        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true, funnel_ceiling: 0.04}
   - name: smoothing_seed1
     start_from: runs/recommended/seed_1/redundancy
     seed: 1
     pretrain: {teacher: *smoothing_teacher}
-  - name: obstacles
-    start_from: smoothing
-    # configs/recommended.yaml's obstacle stage (its teacher, scene, objects, weights, budget and selection), from
-    # the friction-trained smoothing stage above, with the same per-episode friction.
-    env: PandaGraspAnyObjectObstacles
-    pretrain:
-      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
-    env_options:
-      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
-      obstacle_probability: 0.75
-      reward: {smoothness: 0.5, collision: 5.0}
-    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
