@@ -188,7 +188,8 @@ def _xy_option(name: str, value: Any) -> np.ndarray:
     return arr
 
 
-#: The smallest factor ``grasp_friction_range`` accepts: below a hundredth the scripted grasp drops even the cube.
+#: The smallest factor ``grasp_friction_range`` accepts: at a hundredth the cube already slips out of the
+#: scripted grasp (tests/test_grasp_friction.py), so smaller factors would only train for a grasp nothing holds.
 MIN_GRASP_FRICTION_SCALE = 0.01
 
 
