@@ -131,7 +131,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
 
     ``warm_start`` (a :class:`~rs_panda_grasp.gym_env.ScriptedWarmStart`) only when asked for explicitly.
     """
-    start, family, friction = [], [], []  # family: the object a mixed scene drew (None on a one-object task)
+    start, family, factors = [], [], []  # family: the object a mixed scene drew (None on a one-object task)
     band: list[BandSteps] = []
     per_joint = np.zeros(ARM_DOF)
     sums = {"qacc": 0.0, "dtau": 0.0, "collision": 0, "grasped": False, "max_height": -math.inf}
@@ -143,7 +143,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
             warm_start(task)
         start.append(start_fingerprint(task))
         family.append(getattr(task, "active_family", None))
-        friction.append(task.grasp_friction.scale if task.grasp_friction_range is not None else None)
+        factors.append(drawn_factors(task))
         band.append(band_steps(task))
 
     def on_step(step) -> None:
@@ -183,8 +183,7 @@ def run_episode(env, policy, seed: int, trace: bool = False, warm_start=None) ->
     }
     if family[0] is not None:
         out["object"] = family[0]
-    if friction[0] is not None:  # the episode's draw of grasp_friction_range
-        out["grasp_friction_scale"] = friction[0]
+    out.update(factors[0])
     if trace:
         out["trace"] = {"joint_velocity": np.array(qvel_trace), "torque": np.array(tau_trace)}
     return out
@@ -251,23 +250,35 @@ def summarise(episodes: list[dict]) -> dict[str, Any]:
         out["episodes_reentering_band"] = int(sum(e["band_reentry_fraction"] > 0 for e in episodes))
     if n and all("object" in e for e in episodes):  # a mixed scene: which objects the misses are on
         out["per_object"] = per_object(episodes)
-    if n and all("grasp_friction_scale" in e for e in episodes):  # drawn per episode: success against the factor
-        out["per_friction"] = per_friction(episodes)
+    for key, (table, edges) in FACTOR_TABLES.items():  # drawn per episode: success against the factor
+        if n and all(key in e for e in episodes):
+            out[table] = per_factor(episodes, key, edges)
     return out
 
 
-#: Edges of the friction factors ``per_friction`` groups episodes by: a tenth to a fifth of the model's
-#: (the stress test's tenth), a fifth to a half, a half and up.
-FRICTION_BIN_EDGES = (0.2, 0.5)
+#: Per-episode dynamics factor -> (the summary's table of it, the bin edges it groups episodes by).
+#: Friction: a tenth to a fifth of the model's (the stress test's tenth), a fifth to a half, a half and up.
+#: Mass: lighter than the model's, up to twice, twice and up (thirds of a log-uniform 0.5-4 draw).
+FACTOR_TABLES = {"grasp_friction_scale": ("per_friction", (0.2, 0.5)), "object_mass_scale": ("per_mass", (1.0, 2.0))}
 
 
-def per_friction(episodes: list[dict]) -> dict[str, dict[str, int]]:
-    """Episodes and successes by the episode's grasp-friction factor, in FRICTION_BIN_EDGES' bins."""
-    lo, hi = FRICTION_BIN_EDGES
-    names = (f"<{lo}", f"{lo}-{hi}", f">={hi}")
+def drawn_factors(task) -> dict[str, float]:
+    """The dynamics factors the task drew for this episode (only those its options randomise)."""
+    out = {}
+    if task.grasp_friction_range is not None:
+        out["grasp_friction_scale"] = task.grasp_friction.scale
+    if task.object_mass_range is not None:
+        out["object_mass_scale"] = task.object_mass.scale
+    return out
+
+
+def per_factor(episodes: list[dict], key: str, edges: tuple[float, float]) -> dict[str, dict[str, int]]:
+    """Episodes and successes by the episode's factor ``key``, in three bins split at ``edges``."""
+    lo, hi = edges
+    names = (f"<{lo:g}", f"{lo:g}-{hi:g}", f">={hi:g}")
     table = {name: {"episodes": 0, "successes": 0} for name in names}
     for e in episodes:
-        scale = e["grasp_friction_scale"]
+        scale = e[key]
         row = table[names[0] if scale < lo else names[1] if scale < hi else names[2]]
         row["episodes"] += 1
         row["successes"] += int(e["success"])

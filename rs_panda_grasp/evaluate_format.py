@@ -1,5 +1,5 @@
 """How an evaluation's result reads on the terminal: one line a metric, the interval over distinct
-episodes, the failure kinds, and a mixed scene's successes per object."""
+episodes, the failure kinds, a mixed scene's successes per object and per drawn friction or mass."""
 
 from __future__ import annotations
 
@@ -41,10 +41,13 @@ def _object_lines(result: dict) -> list[str]:
             for name, row in rows.items()]
 
 
-def _friction_lines(result: dict) -> list[str]:
-    rows = result.get("per_friction") or {}
-    return [f"  grasp friction x{name:<7} {row['successes']}/{row['episodes']} = {format_percent(row['successes'] / row['episodes'])}%"
-            for name, row in rows.items()]
+def _factor_lines(result: dict) -> list[str]:
+    """Successes per bin of each per-episode dynamics factor the evaluation drew (friction, mass)."""
+    lines = []
+    for table, label in (("per_friction", "grasp friction"), ("per_mass", "object mass   ")):
+        lines += [f"  {label} x{name:<7} {row['successes']}/{row['episodes']} = "
+                  f"{format_percent(row['successes'] / row['episodes'])}%" for name, row in (result.get(table) or {}).items()]
+    return lines
 
 
 def _band_line(result: dict) -> str:
@@ -75,7 +78,7 @@ def format_result(result: dict) -> str:
             f"  first lift         {'-' if lift is None else f'{lift:.2f} s'}",
             *_failure_lines(result),
             *_object_lines(result),
-            *_friction_lines(result),
+            *_factor_lines(result),
             f"  ({result['wall_seconds']:.1f} s on {result['workers']} worker(s))",
         ]
     )

@@ -25,12 +25,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from rs_panda_grasp.rollout import Policy
 from rs_panda_grasp.tasks.base import PandaGraspEnv
-from rs_panda_grasp.tasks.dynamics import object_bodies
 from rs_panda_grasp.tasks.state import ACTION_DIM, GRIPPER, STATE_LAYOUT
 
 _OBJECT_POS = STATE_LAYOUT["object_pos"]
@@ -123,12 +121,11 @@ class Perturbations:
         if not self.changes_dynamics:
             return
         self.check_hard_reset(task.hard_reset)
-        m = task._mj_model
-        bodies = object_bodies(task)
-        m.body_mass[bodies] *= self.object_mass_scale
-        m.body_inertia[bodies] *= self.object_mass_scale
-        mujoco.mj_setConst(m, task._mj_data)  # the derived masses and the solver's inverse weights
-        task.grasp_friction.scale_nominal(self.grasp_friction_scale)  # composes with a per-episode draw
+        # each composes with the task's per-episode draw (object_mass_range, grasp_friction_range)
+        if self.object_mass_scale != 1.0:
+            task.object_mass.scale_nominal(self.object_mass_scale)
+        if self.grasp_friction_scale != 1.0:
+            task.grasp_friction.scale_nominal(self.grasp_friction_scale)
 
 
 class PerturbedPolicy:

@@ -45,6 +45,29 @@ def cube_env(make_env):
     return make_env("PandaGraspCube")
 
 
+@pytest.fixture
+def object_support_force():
+    """The normal force, newtons, of every contact between an object body and anything else (at rest on the
+    table: the object's weight, from MuJoCo's contact solver)."""
+    import mujoco
+
+    from rs_panda_grasp.tasks.dynamics import object_bodies
+
+    def force_on(env) -> float:
+        m, d = env._mj_model, env._mj_data
+        bodies = set(object_bodies(env).tolist())
+        force = np.zeros(6)
+        total = 0.0
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if (m.geom_bodyid[c.geom1] in bodies) != (m.geom_bodyid[c.geom2] in bodies):
+                mujoco.mj_contactForce(m, d, i, force)
+                total += force[0]
+        return total
+
+    return force_on
+
+
 def zero_action() -> np.ndarray:
     return np.zeros(8)
 

@@ -84,6 +84,7 @@ def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
         (with_stage(env_options={"bogus_option": 1}), "stages[1].env_options", "bogus_option"),
         (with_stage(env_options={"reward": {"lift_sucess": 2.0}}), "stages[1].env_options", "lift_sucess"),
         (with_stage(env_options={"grasp_friction_range": [1.0, 0.1]}), "stages[1].env_options", "grasp_friction_range"),
+        (with_stage(env_options={"object_mass_range": [0.5, 40.0]}), "stages[1].env_options", "object_mass_range"),
         (with_stage(start_from="b"), "stages[1].start_from", "does not come before"),
         (with_stage(start_from="nope/checkpoint"), "stages[1].start_from", "neither an earlier stage nor an existing checkpoint"),
         (with_stage(algo="sac"), "stages[1].start_from", "trained ppo, this stage uses sac"),

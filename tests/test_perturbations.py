@@ -1,6 +1,5 @@
 """Evaluation-time perturbations: latency, sensing errors, object mass and grasp friction."""
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -99,21 +98,8 @@ def test_joint_velocity_noise_reaches_the_velocity_block_only():
     assert not seen[:, rest].any()
 
 
-def _object_table_normal_force(env) -> float:
-    m, d = env._mj_model, env._mj_data
-    bodies = set(object_bodies(env).tolist())
-    force = np.zeros(6)
-    total = 0.0
-    for i in range(d.ncon):
-        c = d.contact[i]
-        if (m.geom_bodyid[c.geom1] in bodies) != (m.geom_bodyid[c.geom2] in bodies):
-            mujoco.mj_contactForce(m, d, i, force)
-            total += force[0]
-    return total
-
-
 @pytest.mark.parametrize("task", ["PandaGraspCube", "PandaGraspAnyObject"])
-def test_mass_scale_weighs_on_the_table_in_mujoco(task):
+def test_mass_scale_weighs_on_the_table_in_mujoco(task, object_support_force):
     forces = []
     for scale in (1.0, 3.0):
         env = make_task(task, {})
@@ -123,7 +109,7 @@ def test_mass_scale_weighs_on_the_table_in_mujoco(task):
         rollout.reset_episode(env, seed=0)
         for _ in range(100):  # the arm holds still, the object settles on the table
             env.step_vector(HOLD_ACTION)
-        forces.append(_object_table_normal_force(env))
+        forces.append(object_support_force(env))
         env.close()
     assert forces[0] > 0.5  # the 6 cm cube (0.216 kg) or the drawn object rests on the table
     assert forces[1] / forces[0] == pytest.approx(3.0, rel=0.02)

@@ -41,7 +41,7 @@ from rs_panda_grasp.controllers.joint_velocity import (
     paper_controller_config,
 )
 from rs_panda_grasp.tasks import compiled
-from rs_panda_grasp.tasks.dynamics import GraspFriction, grasp_geoms
+from rs_panda_grasp.tasks.dynamics import GraspFriction, ObjectMass, grasp_geoms, object_bodies
 from rs_panda_grasp.tasks.options import PAPER_PHYSICS_TIMESTEP, PAPER_Q0, TaskOptions
 from rs_panda_grasp.tasks.observation import StateObservation
 from rs_panda_grasp.tasks.scoring import LIFTED_HEIGHT, GraspScoring
@@ -65,7 +65,7 @@ __all__ = [
 #: Joint noise never puts a joint closer than this (rad) to its limit.
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
 _OPTION_ATTRIBUTES = (
-    "object_xy", "object_offset", "object_xy_range", "joint_noise", "grasp_friction_range", "distance_scale", "velocity_radius", "lift_switch_distance",
+    "object_xy", "object_offset", "object_xy_range", "joint_noise", "grasp_friction_range", "object_mass_range", "distance_scale", "velocity_radius", "lift_switch_distance",
     "lift_height", "joint_limit_tolerance", "contact_geoms", "terminate_on_success", "lean_step", "physics_timestep", "initial_qpos",
 )
 
@@ -97,6 +97,7 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         self._configure_extra(**extra)
         self._law: JointVelocityLaw | None = None
         self._grasp_friction: GraspFriction | None = None
+        self._object_mass: ObjectMass | None = None
         self._last_info: dict[str, Any] = {}
         super().__init__(
             robots=["Panda"],
@@ -261,6 +262,9 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         if self.grasp_friction_range is not None:  # last: every other draw of the start is as without it
             low, high = np.log(self.grasp_friction_range)
             self.grasp_friction.set_scale(math.exp(self.rng.uniform(low, high)))
+        if self.object_mass_range is not None:  # after the friction: its draws are as without this one
+            low, high = np.log(self.object_mass_range)
+            self.object_mass.set_scale(math.exp(self.rng.uniform(low, high)))
 
     @property
     def grasp_friction(self) -> GraspFriction:
@@ -268,6 +272,13 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         if self._grasp_friction is None or self._grasp_friction.model is not self._mj_model:
             self._grasp_friction = GraspFriction(self._mj_model, grasp_geoms(self))
         return self._grasp_friction
+
+    @property
+    def object_mass(self) -> ObjectMass:
+        """The objects' mass in the live model (built again if a hard reset rebuilt the model)."""
+        if self._object_mass is None or self._object_mass.model is not self._mj_model:
+            self._object_mass = ObjectMass(self._mj_model, object_bodies(self))
+        return self._object_mass
 
     def advance_unscored(self, action: np.ndarray) -> None:
         """One policy step of control and physics before the episode's first step: not counted, not scored.

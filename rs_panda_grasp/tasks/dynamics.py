@@ -1,16 +1,19 @@
-"""The grasp's dynamics that a real cell changes: which bodies are the objects, which geoms grip, and their friction.
+"""The grasp's dynamics that a real cell changes: which bodies are the objects, which geoms grip, their
+friction and the objects' mass.
 
-A real Panda's pads and a real cell's objects do not have the model's friction. The stress test scales it
-once for a whole evaluation (``perturbations.grasp_friction_scale``); the task option
-``grasp_friction_range`` draws a factor per episode, so that a policy can be trained for the range. Both
-act on the same geoms through :class:`GraspFriction`, and compose: the per-episode draw multiplies
-whatever the perturbation has made the nominal.
+A real Panda's pads and a real cell's objects do not have the model's friction, nor its objects' mass. The
+stress test scales each once for a whole evaluation (``perturbations.grasp_friction_scale``,
+``object_mass_scale``); the task options ``grasp_friction_range`` and ``object_mass_range`` draw a factor per
+episode, so that a policy can be trained for the range. Both act on the same model fields through
+:class:`GraspFriction` and :class:`ObjectMass`, and compose: the per-episode draw multiplies whatever the
+perturbation has made the nominal.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+import mujoco
 import numpy as np
 
 
@@ -56,4 +59,35 @@ class GraspFriction:
     def scale_nominal(self, factor: float) -> None:
         """Multiply the nominal friction itself by ``factor`` (an evaluation's perturbation), keeping the scale."""
         self.nominal = self.nominal * float(factor)
+        self.set_scale(self.scale)
+
+
+class ObjectMass:
+    """The mass and rotational inertia of the scene's object bodies in one MuJoCo model, as a factor on the nominal.
+
+    Scaling both by one factor keeps each body's density and shape (its inertia ellipsoid). MuJoCo derives
+    constants from them (subtree masses, the constraint solver's inverse weights at ``qpos0``), so every
+    change reruns ``mj_setConst``, on a scratch ``MjData`` of its own: the live state is left untouched.
+    """
+
+    def __init__(self, model: Any, bodies: np.ndarray) -> None:
+        self.model = model
+        self.bodies = bodies
+        self.nominal_mass = model.body_mass[bodies].copy()
+        self.nominal_inertia = model.body_inertia[bodies].copy()
+        self._scratch = mujoco.MjData(model)
+        #: The factor in force now (1: the nominal mass).
+        self.scale = 1.0
+
+    def set_scale(self, scale: float) -> None:
+        """Make the objects ``scale`` times their nominal mass and inertia."""
+        self.scale = float(scale)
+        self.model.body_mass[self.bodies] = self.nominal_mass * self.scale
+        self.model.body_inertia[self.bodies] = self.nominal_inertia * self.scale
+        mujoco.mj_setConst(self.model, self._scratch)
+
+    def scale_nominal(self, factor: float) -> None:
+        """Multiply the nominal mass and inertia by ``factor`` (an evaluation's perturbation), keeping the scale."""
+        self.nominal_mass = self.nominal_mass * float(factor)
+        self.nominal_inertia = self.nominal_inertia * float(factor)
         self.set_scale(self.scale)

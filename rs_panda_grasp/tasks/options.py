@@ -61,6 +61,11 @@ class TaskOptions:
     #: model's (the stress test's ``grasp_friction_scale`` is one such factor). Drawn after every other
     #: draw of the episode, so the starts are those without it. None: the model's friction.
     grasp_friction_range: Any = None
+    #: (lo, hi): each episode scales the mass and inertia of every object body by a factor drawn
+    #: log-uniformly in [lo, hi], for a cell whose objects are not the model's weight (the stress test's
+    #: ``object_mass_scale`` is one such factor). Drawn after the friction's, so the starts and the friction
+    #: draws are those without it. None: the model's masses.
+    object_mass_range: Any = None
     #: Term name -> weight (see :mod:`rs_panda_grasp.rewards`); None: the paper's baseline.
     reward: Mapping[str, float] | None = None
     #: s in r_d = 1 - tanh(s d). 10 (the authors' code): with the paper's s = 1, r_d changes by only
@@ -147,7 +152,12 @@ class TaskOptions:
         if isinstance(noise, bool) or not isinstance(noise, (int, float)) or not 0.0 <= noise < 0.5:
             raise ValueError(f"joint_noise must be a fraction of the joint range in [0, 0.5), got {noise!r}")
         self.joint_noise = float(noise)
-        self.grasp_friction_range = _friction_range_option(self.grasp_friction_range)
+        self.grasp_friction_range = _factor_range_option(
+            "grasp_friction_range", self.grasp_friction_range, "on the model's friction", MIN_GRASP_FRICTION_SCALE
+        )
+        self.object_mass_range = _factor_range_option(
+            "object_mass_range", self.object_mass_range, "on the objects' mass", MIN_OBJECT_MASS_SCALE, MAX_OBJECT_MASS_SCALE
+        )
         self.reward = R.validate_weights(R.BASELINE_WEIGHTS if self.reward is None else self.reward)
         for name in ("distance_scale", "velocity_radius", "lift_switch_distance", "lift_height"):
             value = getattr(self, name)
@@ -193,17 +203,25 @@ def _xy_option(name: str, value: Any) -> np.ndarray:
 MIN_GRASP_FRICTION_SCALE = 0.01
 
 
-def _friction_range_option(value: Any) -> tuple[float, float] | None:
-    """Parse ``grasp_friction_range``: None, or (lo, hi) factors with 0.01 <= lo <= hi."""
+#: The bounds of ``object_mass_range``: more than nothing, and at most ten times the model's, where the 6 cm
+#: cube (0.216 kg) weighs 2.2 kg, near the Panda's 3 kg payload (Franka's datasheet) and past what its gripper
+#: holds by friction.
+MIN_OBJECT_MASS_SCALE = 1e-3
+MAX_OBJECT_MASS_SCALE = 10.0
+
+
+def _factor_range_option(
+    name: str, value: Any, what: str, minimum: float, maximum: float = math.inf
+) -> tuple[float, float] | None:
+    """Parse a per-episode factor range (``grasp_friction_range``, ``object_mass_range``): None, or (lo, hi)
+    with minimum <= lo <= hi <= maximum."""
     if value is None:
         return None
     try:
         arr = np.array(value, dtype=np.float64)
     except (TypeError, ValueError):
         arr = np.array([np.nan])
-    if arr.shape != (2,) or not np.all(np.isfinite(arr)) or not MIN_GRASP_FRICTION_SCALE <= arr[0] <= arr[1]:
-        raise ValueError(
-            f"grasp_friction_range must be None or two factors (lo, hi) on the model's friction with "
-            f"{MIN_GRASP_FRICTION_SCALE} <= lo <= hi, got {value!r}"
-        )
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)) or not minimum <= arr[0] <= arr[1] <= maximum:
+        bound = f" <= {maximum:g}" if math.isfinite(maximum) else ""
+        raise ValueError(f"{name} must be None or two factors (lo, hi) {what} with {minimum:g} <= lo <= hi{bound}, got {value!r}")
     return float(arr[0]), float(arr[1])
