@@ -37,7 +37,7 @@ def test_each_episode_scales_only_the_objects_mass_and_inertia_and_the_derived_c
         np.testing.assert_allclose(m.body_mass[bodies], scale * nominal.body_mass[bodies], rtol=1e-12)
         np.testing.assert_allclose(m.body_inertia[bodies], scale * nominal.body_inertia[bodies], rtol=1e-12)
         np.testing.assert_array_equal(m.body_mass[others], nominal.body_mass[others])  # the arm, the table
-        # mj_setConst ran: the world's subtree mass is the new total, and the objects weigh more in the solver
+        # mj_setConst ran: the world's subtree mass (a derived constant) is the new total
         assert m.body_subtreemass[0] == pytest.approx(m.body_mass.sum(), rel=1e-12)
     logs = np.log(scales)
     assert np.all((0.5 <= np.array(scales)) & (np.array(scales) <= 4.0))
@@ -127,7 +127,7 @@ def test_evaluate_records_each_episodes_factor_and_groups_successes_by_it():
         "<1": {"episodes": 2, "successes": 1}, "1-2": {"episodes": 2, "successes": 2}, ">=2": {"episodes": 2, "successes": 0}}
 
 
-def test_the_mass_is_refused_with_a_hard_reset_only_where_it_would_be_lost():
+def test_a_hard_reset_keeps_the_per_episode_mass():
     # a hard reset rebuilds the model every episode; the per-episode draw happens after it, so it is kept
     env = make_task("PandaGraspCube", {"object_mass_range": [2.0, 2.0], "hard_reset": True})
     rollout.reset_episode(env, 0)
