@@ -2,12 +2,16 @@
 # (the recommended smoothing stage, the friction drawn log-uniformly in [0.1, 1] every episode, the teacher's
 # funnel ceiling) plus every object's mass and inertia scaled by a factor drawn log-uniformly in [0.5, 4]
 # (task option object_mass_range), from each shipped redundancy stage, training seeds 0 and 1.
-#   python -m rs_panda_grasp.curriculum configs/recommended_dynamics.yaml   (needs runs/recommended/redundancy,
-#   runs/recommended/seed_1/redundancy; output, shipped: runs/recommended_dynamics/)
+#   python -m rs_panda_grasp.curriculum docs/results/dynamics/recommended_dynamics.yaml   (needs
+#   runs/recommended/redundancy, runs/recommended/seed_1/redundancy; output runs/recommended_dynamics/, not shipped)
+# A record, not a recommendation: measured against the friction-trained stages (docs/results/dynamics/, the
+# README's "Training for the mass too") it did not recover four times the mass (184 / 173 of 200 against
+# 181 / 174; shipped 189 / 186), nor lift more in a cell that draws both (185 / 184 against 188 / 184), and
+# seed 0 lost 9 at the model's friction (187): its policies are not shipped.
 # Why: the friction-trained stage lifts a tenth of the friction far better than the shipped one (166 / 178 of
 # 200 against 153 / 135) but four times the mass worse (181 / 174 against 189 / 186): it learned slippery
 # grasps on objects of the model's weight only. A real cell's objects are neither the model's friction nor
-# its mass. Measured: docs/results/dynamics/ and the README's "Training for the friction and the mass".
+# its mass.
 # Everything else is recommended_friction.yaml's: the teacher, weights, budget (493k env steps), selection.
 run: recommended_dynamics
 defaults:
