@@ -87,6 +87,8 @@ def joint_table():
 def unknown_cell_table():
     print("| policy | seed | friction x0.1-1, mass x0.5-4 per episode | by friction | by mass |")
     print("|---|---|---|---|---|")
+    text, result = cell(HERE / "teacher_dyn.json")
+    print(f"| the smoothing stages' teacher | - | {text} | {bins(result, 'per_friction')} | {bins(result, 'per_mass')} |")
     for seed in (0, 1):
         for kind, label in POLICIES:
             text, result = cell(HERE / f"{kind}_s{seed}_dyn.json")
