@@ -29,4 +29,8 @@ for s in s0:smoothing s1:smoothing_seed1; do
   ev $D/dynamics_${s%%:*}_f01 $P --perturb grasp_friction_scale=0.1
   python -m rs_panda_grasp.stress $P ${R% --workers 1} --workers 1 --conditions delay_20ms object_offset_10mm mass_x4 --out $D/stress_${s%%:*}
 done
+# the unknown cell with 900 steps (3.6 s) instead of the default 600 (2.4 s); three times the mass, two episodes
+ev $D/horizon/friction_s0_dyn_h900 runs/recommended_friction/smoothing $DYN --env-option horizon=900
+ev $D/horizon/teacher_dyn_h900 "$T,lift_speed=0.2" $DYN --env-option horizon=900
+python $D/horizon/heavy_lift_delay.py > $D/horizon/heavy_lift_delay.txt
 python $D/combine.py
