@@ -1,6 +1,7 @@
 """Record reference trajectories of every scene (run once, before a change to the step path).
 
-    python tests/record_trajectories.py     -> tests/data/trajectories.npz
+    python tests/record_trajectories.py            -> tests/data/trajectories.npz (every scene)
+    python tests/record_trajectories.py TASK ...   -> adds or replaces only these scenes' recordings
 
 Each scene runs from a seeded, randomised start (object_xy_range, joint_noise) with seeded random
 actions for STEPS steps through the gym front end; per step it stores the state vector, reward,
@@ -46,19 +47,29 @@ def rollout(task: str, acts: np.ndarray) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in out.items()}
 
 
-def main() -> None:
+def main(tasks: list[str]) -> None:
+    """Record ``tasks`` (all of them if empty); naming tasks keeps every other scene's recording as it was."""
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.tasks import TASKS
 
+    unknown = sorted(set(tasks) - set(TASKS))
+    if unknown:
+        raise SystemExit(f"unknown task(s) {unknown}; known: {sorted(TASKS)}")
     acts = actions()
     data = {"actions": acts}
-    for task in TASKS:
+    if tasks:  # the other scenes' recordings (and the actions they were driven by) stay
+        data = dict(np.load(PATH))
+        if not np.array_equal(data["actions"], acts):
+            raise SystemExit(f"{PATH} was recorded with other actions: record every scene again")
+    for task in tasks or TASKS:
         for key, value in rollout(task, acts).items():
             data[f"{task}/{key}"] = value
     PATH.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(PATH, **data)
-    print(f"wrote {PATH} ({len(TASKS)} tasks x {STEPS} steps)")
+    print(f"wrote {PATH} ({', '.join(tasks) if tasks else f'{len(TASKS)} tasks'} x {STEPS} steps)")
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(sys.argv[1:])

@@ -10,7 +10,8 @@ in qpos over these 300 steps); the other five still date from before the optimis
 In PandaGraspAnyObject the three parked objects rested on the floor when it was recorded; they are
 now out of the physics (no contacts, held by gravity compensation: ``tasks/mixed.py``). The robot,
 the grasped object, the state and the reward must still agree with the recording to 1e-9; the
-parked objects must not move at all.
+parked objects must not move at all. PandaGraspNovelObject was recorded when it was added (2026-12-21,
+``python tests/record_trajectories.py PandaGraspNovelObject``), with its four parked objects out of the physics.
 """
 
 from __future__ import annotations
@@ -45,7 +46,8 @@ def parked_coordinates(task: str) -> tuple[np.ndarray, np.ndarray]:
 def test_step_path_reproduces_recorded_trajectory(task):
     now = rollout(task, RECORDED["actions"])
     parked = dict(zip(("qpos", "qvel"), parked_coordinates(task)))
-    assert parked["qpos"].sum() == (21 if task.startswith("PandaGraspAnyObject") else 0)
+    families = getattr(TASKS[task], "families", ())  # the scenes holding several objects park all but one
+    assert parked["qpos"].sum() == 7 * max(len(families) - 1, 0)
     for key in ("obs", "reward", "qpos", "qvel"):
         before = RECORDED[f"{task}/{key}"]
         assert now[key].shape == before.shape, key

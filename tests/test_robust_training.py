@@ -15,12 +15,19 @@ from rs_panda_grasp.config import ConfigError, make_stage
 from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+from rs_panda_grasp.tasks import TASKS
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES
 from rs_panda_grasp.train import build_model, evaluate, make_vec_env
 
 
-def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it():
-    env = GraspGymEnv("PandaGraspAnyObject", object_xy_range=[0.08, 0.08])
+#: The scenes that hold several objects and draw one per episode (Table 1's four; the five novel ones).
+MULTI_OBJECT_SCENES = ("PandaGraspAnyObject", "PandaGraspNovelObject")
+
+
+@pytest.mark.parametrize("scene", MULTI_OBJECT_SCENES)
+def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it(scene):
+    families = TASKS[scene].families
+    env = GraspGymEnv(scene, object_xy_range=[0.08, 0.08])
     model = env.env._mj_model
     seen = Counter()
     for seed in range(24):
@@ -36,20 +43,21 @@ def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it()
         for family, obj in e.candidates.items():  # the others wait off the table
             if family != e.active_family:
                 assert e._mj_data.xpos[e.sim.model.body_name2id(obj.root_body)][0] > 1.0
-    assert set(seen) == set(OBJECT_FAMILIES)
-    only = GraspGymEnv("PandaGraspAnyObject", objects=["cylinder"])
+    assert set(seen) == set(families)
+    only = GraspGymEnv(scene, objects=[families[2]])
     for seed in range(3):
         only.reset(seed=seed)
-        assert only.env.active_family == "cylinder"
+        assert only.env.active_family == families[2]
     with pytest.raises(ValueError, match="unknown family"):
-        GraspGymEnv("PandaGraspAnyObject", objects=["teapot"])
+        GraspGymEnv(scene, objects=["teapot"])
 
 
-def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_drawn():
+@pytest.mark.parametrize("scene", MULTI_OBJECT_SCENES)
+def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_drawn(scene):
     """Parked: no contact, no motion. Drawn after being parked: rests on the table, not through it."""
-    env = GraspGymEnv("PandaGraspAnyObject")
+    env = GraspGymEnv(scene)
     seen = set()
-    for seed in range(12):
+    for seed in range(24):
         env.reset(seed=seed)
         e, d = env.env, env.env._mj_data
         bodies = {family: e.sim.model.body_name2id(obj.root_body) for family, obj in e.candidates.items()}
@@ -64,7 +72,7 @@ def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_draw
         assert abs(d.xpos[bodies[e.active_family], 2] - start_z) < 2e-3, e.active_family
         assert np.isin(bodies[e.active_family], geom_bodies), e.active_family  # it rests on the table by contact
         seen.add(e.active_family)
-    assert seen == set(OBJECT_FAMILIES)  # every family drawn, most of them after having been parked
+    assert seen == set(TASKS[scene].families)  # every family drawn, most of them after having been parked
 
 
 @pytest.mark.parametrize("family", OBJECT_FAMILIES)

@@ -11,6 +11,7 @@ from rs_panda_grasp.tasks.cube import PandaGraspCube, PandaGraspSmallCube
 from rs_panda_grasp.tasks.cylinder import PandaGraspCylinder
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES, PandaGraspAnyObject
 from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
+from rs_panda_grasp.tasks.novel import NOVEL_FAMILIES, PandaGraspNovelObject
 from rs_panda_grasp.tasks.obstacles import PandaGraspAnyObjectObstacles, PandaGraspObstacles
 from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
 
@@ -26,6 +27,7 @@ TASKS = {
         PandaGraspObstacles,
         PandaGraspAnyObject,
         PandaGraspAnyObjectObstacles,
+        PandaGraspNovelObject,
     )
 }
 
@@ -40,6 +42,7 @@ def registered_tasks() -> dict[str, type]:
 
 __all__ = [
     "GYM_WRAPPER_KEYS",
+    "NOVEL_FAMILIES",
     "OBJECT_FAMILIES",
     "PAPER_Q0",
     "STATE_DIM",
@@ -52,6 +55,7 @@ __all__ = [
     "PandaGraspCylinder",
     "PandaGraspEnv",
     "PandaGraspMovingCube",
+    "PandaGraspNovelObject",
     "PandaGraspObstacles",
     "PandaGraspScrewdriver",
     "PandaGraspSmallCube",

@@ -16,10 +16,14 @@ from rs_panda_grasp.tasks.base import PandaGraspEnv
 CONTACT_SOLREF = (0.02, 1.0)
 
 
-def make_cylinder(name: str, radius: float, height: float) -> CylinderObject:
-    """The upright cylinder object (its own task and the any-object scene build the same one)."""
+#: The Table 1 cylinder's colour.
+CYLINDER_RGBA = (0.2, 0.45, 0.85, 1.0)
+
+
+def make_cylinder(name: str, radius: float, height: float, rgba: tuple[float, ...] = CYLINDER_RGBA) -> CylinderObject:
+    """An upright cylinder object (its own task and the any-object scene build the same one)."""
     return CylinderObject(
-        name=name, size=[radius, height / 2], rgba=[0.2, 0.45, 0.85, 1.0], density=1000.0, solref=list(CONTACT_SOLREF)
+        name=name, size=[radius, height / 2], rgba=list(rgba), density=1000.0, solref=list(CONTACT_SOLREF)
     )
 
 

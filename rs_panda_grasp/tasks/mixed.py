@@ -54,22 +54,31 @@ class PandaGraspAnyObject(PandaGraspEnv):
     """
 
     description = "one of the four Table 1 objects, drawn per episode (option objects); the others parked off the table"
+    #: Every family the scene's model holds (option ``objects`` draws among a subset of them).
+    families: tuple[str, ...] = OBJECT_FAMILIES
 
     @classmethod
     def _extra_option_names(cls) -> tuple[str, ...]:
         return ("objects",)
 
-    def _configure_extra(self, objects: Sequence[str] = OBJECT_FAMILIES) -> None:
+    @staticmethod
+    def make_family(family: str) -> MujocoObject:
+        """The object of one of :attr:`families`, named after it."""
+        return _make_family(family)
+
+    def _configure_extra(self, objects: Sequence[str] | None = None) -> None:
+        known = list(self.families)
+        objects = self.families if objects is None else objects
         if isinstance(objects, str) or not isinstance(objects, Sequence) or not objects:
-            raise ValueError(f"objects must be a non-empty list of object families {list(OBJECT_FAMILIES)}, got {objects!r}")
-        unknown = [o for o in objects if o not in OBJECT_FAMILIES]
+            raise ValueError(f"objects must be a non-empty list of object families {known}, got {objects!r}")
+        unknown = [o for o in objects if o not in self.families]
         if unknown:
-            raise ValueError(f"objects: unknown famil{'y' if len(unknown) == 1 else 'ies'} {unknown}; known: {list(OBJECT_FAMILIES)}")
+            raise ValueError(f"objects: unknown famil{'y' if len(unknown) == 1 else 'ies'} {unknown}; known: {known}")
         self.object_families = tuple(objects)
         self.active_family = self.object_families[0]
 
     def _make_object(self) -> MujocoObject:
-        self.candidates = {family: _make_family(family) for family in OBJECT_FAMILIES}
+        self.candidates = {family: self.make_family(family) for family in self.families}
         return self.candidates[self.active_family]
 
     def _make_scene_objects(self) -> list[MujocoObject]:
