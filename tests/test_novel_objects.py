@@ -1,4 +1,7 @@
-"""The novel-object scene (tasks/novel.py): objects outside Table 1, as built, at rest, and graspable."""
+"""The novel-object scene (tasks/novel.py): objects outside Table 1, as built and at rest.
+
+That the scripted grasp lifts each is in tests/test_robust_training.py, with the Table 1 objects.
+"""
 
 import math
 
@@ -7,8 +10,7 @@ import numpy as np
 import pytest
 import robosuite
 
-from rs_panda_grasp.gym_env import GraspGymEnv, make_task
-from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
+from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.tasks import novel
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES
 from rs_panda_grasp.tasks.novel import NOVEL_FAMILIES
@@ -68,19 +70,4 @@ def test_each_novel_object_is_its_size_and_mass_and_rests_where_it_starts(family
     moved = d.xpos[body] - start
     assert np.abs(moved[:2]).max() < 1e-4, moved  # the ball does not roll off by itself
     assert abs(moved[2]) < 2e-3, moved  # settles into the contact, as the Table 1 objects do
-    env.close()
-
-
-@pytest.mark.parametrize("family", NOVEL_FAMILIES)
-def test_the_scripted_grasp_lifts_each_novel_object_from_a_randomised_start(family):
-    """Each is graspable by this hand: a policy's miss on it is the policy's, not the object's."""
-    env = GraspGymEnv("PandaGraspNovelObject", objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)
-    env.reset(seed=5)
-    script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env.env), limit_push=2.0, descend_funnel=4.0)
-    script.reset(env.env)
-    lifted = False
-    for _ in range(600):
-        _, _, _, _, info = env.step(script())
-        lifted |= info["success"]
-    assert lifted, family
     env.close()

@@ -75,9 +75,10 @@ def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_draw
     assert seen == set(TASKS[scene].families)  # every family drawn, most of them after having been parked
 
 
-@pytest.mark.parametrize("family", OBJECT_FAMILIES)
-def test_stateless_teacher_lifts_every_object_from_a_randomised_start(family):
-    env = GraspGymEnv("PandaGraspAnyObject", objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)
+@pytest.mark.parametrize("scene,family", [(scene, family) for scene in MULTI_OBJECT_SCENES for family in TASKS[scene].families])
+def test_stateless_teacher_lifts_every_object_from_a_randomised_start(scene, family):
+    """Every object of both scenes, the novel ones too: a policy's miss on one is the policy's, not the object's."""
+    env = GraspGymEnv(scene, objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)
     env.reset(seed=3)
     script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env.env))
     script.reset(env.env)
