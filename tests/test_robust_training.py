@@ -16,7 +16,6 @@ from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.gym_env import GraspGymEnv
 from rs_panda_grasp.scripted import ScriptedGrasp, nominal_hand_rotation
 from rs_panda_grasp.tasks import TASKS
-from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES
 from rs_panda_grasp.train import build_model, evaluate, make_vec_env
 
 
