@@ -28,9 +28,9 @@ defaults:
 stages:
   - name: without_cube
     env_options: {objects: [small_cube, cylinder, screwdriver]}
-  - name: without_small_cube
-    env_options: {objects: [cube, cylinder, screwdriver]}
-  - name: without_cylinder
-    env_options: {objects: [cube, small_cube, screwdriver]}
   - name: without_screwdriver
     env_options: {objects: [cube, small_cube, cylinder]}
+  - name: without_cylinder
+    env_options: {objects: [cube, small_cube, screwdriver]}
+  - name: without_small_cube
+    env_options: {objects: [cube, cylinder, screwdriver]}

@@ -36,7 +36,8 @@ def _failure_lines(result: dict) -> list[str]:
 
 def _object_lines(result: dict) -> list[str]:
     rows = result.get("per_object") or {}
-    return [f"  object {name:<11} {row['successes']}/{row['episodes']} = {format_percent(row['successes'] / row['episodes'])}%"
+    width = max([11, *map(len, rows)])  # the label column: "object cube" lines up with the other labels
+    return [f"  object {name:<{width}} {row['successes']}/{row['episodes']} = {format_percent(row['successes'] / row['episodes'])}%"
             + "".join(f", {kind.replace('_', ' ')} {k}" for kind, k in row["failures"].items() if k)
             for name, row in rows.items()]
 
