@@ -11,6 +11,10 @@ ev s1_base runs/recommended/seed_1/base
 ev teacher_base "teacher:limit_push=2.0,descend_funnel=4.0"
 ev s0_obstacles runs/recommended/obstacles
 ev s1_obstacles runs/recommended/seed_1/obstacles
-#ev s0_smoothing runs/recommended/smoothing
-#ev s1_smoothing runs/recommended/seed_1/smoothing
+ev s0_smoothing runs/recommended/smoothing
+ev s1_smoothing runs/recommended/seed_1/smoothing
+echo ALLDONE
+# the smoothing stage's ball misses are slow lifts (a traced miss, seed 424264, rises 8 cm by step 600): the same
+# 200 episodes with 900-step episodes (3.6 s)
+ev s0_smoothing_h900 runs/recommended/smoothing --env-option horizon=900
 echo ALLDONE

@@ -1,0 +1,75 @@
+"""The zero-shot tables: lifts per novel object (PandaGraspNovelObject on R, 200 episodes, seeds 424242-424441)
+for every policy evaluated here, then the leave-one-out bases (docs/results/leave_one_out/) on the Table 1
+object each never met, beside the shipped base (trained on all four) on the same 200 episodes.
+
+    python docs/results/novel_objects/combine.py      (reads the JSON files beside it and in ../leave_one_out/)
+"""
+
+import json
+import pathlib
+
+HERE = pathlib.Path(__file__).parent
+LOO = HERE.parent / "leave_one_out"
+SHIPPED_BASE = HERE.parent / "recommended" / "base_eval_mean_rounds4"
+NOVEL = ("cube_5cm", "box", "tall_cylinder", "ball", "puck")
+#: Novel-scene results here, in table order: file stem -> row label.
+POLICIES = {
+    "teacher_base": "the base stage's teacher (scripted, reads the simulator)",
+    "s0_base": "shipped base, seed 0",
+    "s1_base": "shipped base, seed 1",
+    "s0_smoothing": "shipped smoothing stage, seed 0",
+    "s1_smoothing": "shipped smoothing stage, seed 1",
+    "s0_obstacles": "shipped obstacle stage (the chain's last), seed 0",
+    "s1_obstacles": "shipped obstacle stage, seed 1",
+}
+#: Leave-one-out stage -> (held-out object, the shipped base's result file on that object's own task on R).
+HELD_OUT = {
+    "without_cube": ("6 cm cube", "s0_cube_R.json"),
+    "without_screwdriver": ("screwdriver", "s0_PandaGraspScrewdriver_R.json"),
+    "without_cylinder": ("cylinder", "s0_PandaGraspCylinder_R.json"),
+    "without_small_cube": ("4 cm cube", "s0_PandaGraspSmallCube_R.json"),
+}
+
+
+def load(path: pathlib.Path) -> dict | None:
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def lifts(result: dict) -> str:
+    return f"{result['successes']}/{result['episodes']}"
+
+
+def novel_row(label: str, result: dict) -> str:
+    per = result["per_object"]
+    cells = [f"{per[o]['successes']}/{per[o]['episodes']}" if o in per else "-" for o in NOVEL]
+    return f"| {label} | {lifts(result)} | " + " | ".join(cells) + " |"
+
+
+def failures(result: dict) -> str:
+    counts = result.get("failures") or {}
+    return ", ".join(f"{k.replace('_', ' ')} {n}" for k, n in counts.items() if n) or "-"
+
+
+def main() -> None:
+    print("| policy | all | " + " | ".join(NOVEL) + " |")
+    print("|---|---|" + "---|" * len(NOVEL))
+    for stem, label in POLICIES.items():
+        result = load(HERE / f"{stem}.json")
+        if result:
+            print(novel_row(label, result))
+    for stage in HELD_OUT:
+        result = load(LOO / f"{stage}_novel.json")
+        if result:
+            print(novel_row(f"base trained {stage.replace('_', ' ')}, seed 0", result))
+    print()
+    print("| held-out object (its own task on R) | base trained without it | its failures | shipped base (all four), seed 0 |")
+    print("|---|---|---|---|")
+    for stage, (name, shipped_file) in HELD_OUT.items():
+        result = load(LOO / f"{stage}_heldout.json")
+        shipped = load(SHIPPED_BASE / shipped_file)
+        if result:
+            print(f"| {name} | {lifts(result)} | {failures(result)} | {lifts(shipped) if shipped else '-'} |")
+
+
+if __name__ == "__main__":
+    main()
