@@ -14,6 +14,7 @@ from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.tasks import novel
 from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES
 from rs_panda_grasp.tasks.novel import NOVEL_FAMILIES
+from rs_panda_grasp.tasks.state import OPEN_FINGER_QPOS
 
 #: Volume (m^3) of each novel object, from its constants: the compiled mass must be 1000 kg/m^3 of it.
 VOLUMES = {
@@ -31,8 +32,8 @@ WIDTH_HEIGHT = {
     "ball": (0.05, 0.05),
     "puck": (0.065, 0.02),
 }
-#: The Panda gripper opens to 8 cm (two fingers of 4 cm travel, tasks/state.OPEN_FINGER_QPOS).
-GRIPPER_OPENING = 0.08
+#: The open Panda gripper's span between its finger joints: 8 cm.
+GRIPPER_OPENING = OPEN_FINGER_QPOS[0] - OPEN_FINGER_QPOS[1]
 
 
 def test_the_novel_families_are_none_of_table_1s_and_the_scene_refuses_those():
