@@ -5,8 +5,8 @@
 # compare episode for episode. Then on the novel objects (docs/results/novel_objects/). RUNS: where the runs are
 # (these records were made with RUNS=/tmp/loo_runs/recommended_leave_one_out, where they trained, and their paths then
 # set to the shipped copies, which give the recorded returns: see the README).
-# without_cylinder_heldout was run from the shipped copy with --workers 2 (each episode is its seed's, whatever the
-# worker count), and its novel-object row was not run (time).
+# without_cylinder's two were run from the shipped copy with --workers 2 (each episode is its seed's, whatever the
+# worker count).
 cd "$(dirname "$0")/../../.." || exit 1
 D=docs/results/leave_one_out
 RUNS=${RUNS:-runs/recommended_leave_one_out}
