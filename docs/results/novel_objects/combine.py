@@ -1,6 +1,7 @@
 """The zero-shot tables: lifts per novel object (PandaGraspNovelObject on R, 200 episodes, seeds 424242-424441)
 for every policy evaluated here, then the leave-one-out bases (docs/results/leave_one_out/) on the Table 1
-object each never met, beside the shipped base (trained on all four) on the same 200 episodes.
+object each never met, beside the shipped base (trained on all four) on the same 200 episodes; then the bases
+taught by a straight-descending teacher (docs/results/straight_descent/) beside the shipped bases.
 
     python docs/results/novel_objects/combine.py      (reads the JSON files beside it and in ../leave_one_out/)
 """
@@ -10,6 +11,7 @@ import pathlib
 
 HERE = pathlib.Path(__file__).parent
 LOO = HERE.parent / "leave_one_out"
+STRAIGHT = HERE.parent / "straight_descent"
 SHIPPED_BASE = HERE.parent / "recommended" / "base_eval_mean_rounds4"
 NOVEL = ("cube_5cm", "box", "tall_cylinder", "ball", "puck")
 #: Novel-scene results here, in table order: file stem -> row label.
@@ -28,6 +30,19 @@ HELD_OUT = {
     "without_screwdriver": ("screwdriver", "s0_PandaGraspScrewdriver_R.json"),
     "without_cylinder": ("cylinder", "s0_PandaGraspCylinder_R.json"),
     "without_small_cube": ("4 cm cube", "s0_PandaGraspSmallCube_R.json"),
+}
+
+
+#: Straight-descent records (file stem -> row label), novel scene; and the cube conditions beside the shipped base's.
+STRAIGHT_NOVEL = {
+    "teacher_novel": "the teacher descending straight (no funnel)",
+    "base_novel": "base taught by it, seed 0",
+    "seed_1_base_novel": "base taught by it, seed 1",
+}
+#: Condition -> (straight-descent file stem for seed k as {seed}, the shipped base's file for seed k).
+CUBE_CONDITIONS = {
+    "6 cm cube on R": ("{prefix}base_cube_R.json", "s{k}_cube_R.json"),
+    "nominal cube, 2% joint noise": ("{prefix}base_cube_noise.json", "s{k}_cube_noise.json"),
 }
 
 
@@ -69,6 +84,21 @@ def main() -> None:
         shipped = load(SHIPPED_BASE / shipped_file)
         if result:
             print(f"| {name} | {lifts(result)} | {failures(result)} | {lifts(shipped) if shipped else '-'} |")
+    print()
+    print("| policy | all | " + " | ".join(NOVEL) + " |")
+    print("|---|---|" + "---|" * len(NOVEL))
+    for stem, label in STRAIGHT_NOVEL.items():
+        result = load(STRAIGHT / f"{stem}.json")
+        if result:
+            print(novel_row(label, result))
+    print()
+    print("| condition (200 episodes) | straight descent, seed 0 / 1 | shipped base (the funnel), seed 0 / 1 |")
+    print("|---|---|---|")
+    for condition, (ours, theirs) in CUBE_CONDITIONS.items():
+        mine = [load(STRAIGHT / ours.format(prefix="" if k == 0 else f"seed_{k}_")) for k in (0, 1)]
+        shipped = [load(SHIPPED_BASE / theirs.format(k=k)) for k in (0, 1)]
+        cell = lambda results: " / ".join(lifts(r) if r else "-" for r in results)  # noqa: E731
+        print(f"| {condition} | {cell(mine)} | {cell(shipped)} |")
 
 
 if __name__ == "__main__":
