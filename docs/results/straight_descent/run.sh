@@ -6,6 +6,8 @@
 # straight-descending teacher itself on the novel objects. RUNS: where the run is (these records were made with
 # RUNS=/tmp/sd_runs/recommended_straight_descent, where it trained; see the README for the shipped copy).
 #   run.sh teacher | run.sh policy | run.sh policy 1
+# clone_*: the same commands on the stage's DAgger clone (checkpoints/step_0, before PPO; not shipped), run from
+# /tmp/sd_runs/recommended_straight_descent/base/checkpoints/step_0 while its PPO trained.
 cd "$(dirname "$0")/../../.." || exit 1
 D=docs/results/straight_descent
 RUNS=${RUNS:-runs/recommended_straight_descent}
