@@ -7,7 +7,8 @@
 # RUNS=/tmp/sd_runs/recommended_straight_descent, where it trained; see the README for the shipped copy).
 #   run.sh teacher | run.sh policy | run.sh policy 1
 # clone_*: the same commands on the stage's DAgger clone (checkpoints/step_0, before PPO; not shipped), run from
-# /tmp/sd_runs/recommended_straight_descent/base/checkpoints/step_0 while its PPO trained.
+# /tmp/sd_runs/recommended_straight_descent/base/checkpoints/step_0 while its PPO trained; seed_1_clone_* likewise from
+# seed_1/base/checkpoints/step_0. seed_1_base_cube_R and seed_1_base_cube_noise were run as these commands side by side.
 cd "$(dirname "$0")/../../.." || exit 1
 D=docs/results/straight_descent
 RUNS=${RUNS:-runs/recommended_straight_descent}
