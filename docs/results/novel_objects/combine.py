@@ -60,6 +60,10 @@ def novel_row(label: str, result: dict) -> str:
     return f"| {label} | {lifts(result)} | " + " | ".join(cells) + " |"
 
 
+def per_seed(results: list) -> str:
+    return " / ".join(lifts(r) if r else "-" for r in results)
+
+
 def failures(result: dict) -> str:
     counts = result.get("failures") or {}
     return ", ".join(f"{k.replace('_', ' ')} {n}" for k, n in counts.items() if n) or "-"
@@ -97,8 +101,7 @@ def main() -> None:
     for condition, (ours, theirs) in CUBE_CONDITIONS.items():
         mine = [load(STRAIGHT / ours.format(prefix="" if k == 0 else f"seed_{k}_")) for k in (0, 1)]
         shipped = [load(SHIPPED_BASE / theirs.format(k=k)) for k in (0, 1)]
-        cell = lambda results: " / ".join(lifts(r) if r else "-" for r in results)  # noqa: E731
-        print(f"| {condition} | {cell(mine)} | {cell(shipped)} |")
+        print(f"| {condition} | {per_seed(mine)} | {per_seed(shipped)} |")
 
 
 if __name__ == "__main__":
