@@ -21,5 +21,6 @@ case "${1:-policy}" in
     if [ "${2:-0}" = 1 ]; then stage=$RUNS/seed_1/base; p=seed_1_; else stage=$RUNS/base; p=; fi
     ev ${p}base_novel $stage --env PandaGraspNovelObject $R
     ev ${p}base_cube_R $stage --env PandaGraspCube $R
-    ev ${p}base_cube_noise $stage --env PandaGraspCube --env-option joint_noise=0.02 ;;
+    ev ${p}base_cube_noise $stage --env PandaGraspCube --env-option joint_noise=0.02
+    for task in PandaGraspSmallCube PandaGraspCylinder PandaGraspScrewdriver; do ev ${p}base_${task}_R $stage --env $task $R; done ;;
 esac
