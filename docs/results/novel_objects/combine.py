@@ -39,7 +39,7 @@ STRAIGHT_NOVEL = {
     "base_novel": "base taught by it, seed 0",
     "seed_1_base_novel": "base taught by it, seed 1",
 }
-#: Condition -> (straight-descent file stem for seed k as {seed}, the shipped base's file for seed k).
+#: Condition -> (the straight-descent file, {prefix} "" for seed 0 and "seed_1_" for seed 1; the shipped base's file for seed {k}).
 CUBE_CONDITIONS = {
     "6 cm cube on R": ("{prefix}base_cube_R.json", "s{k}_cube_R.json"),
     "nominal cube, 2% joint noise": ("{prefix}base_cube_noise.json", "s{k}_cube_noise.json"),
