@@ -36,7 +36,6 @@ from rs_panda_grasp.report_figures import (
 from rs_panda_grasp.report_algorithms import ppo_against_sac
 from rs_panda_grasp.report_cells import REPORT_SEED, forget_evaluations
 from rs_panda_grasp.report_cells import evaluate_cell as _eval
-from rs_panda_grasp.report_cells import fraction as _frac
 from rs_panda_grasp.report_cells import on_distribution as _on
 from rs_panda_grasp.report_cells import percent as _pct
 from rs_panda_grasp.report_runs import Run, Stage, classify, load_run, sibling

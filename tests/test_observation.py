@@ -91,7 +91,7 @@ def test_observation_dicts_are_the_current_state_at_every_step():
     gym_twin = PandaGraspCube(robots="Panda", seed=5)
     generic = robosuite.make("PandaGraspCube", robots="Panda", lean_step=False, seed=5)
     try:
-        obs, twin, obs_generic = lean.reset(), gym_twin.reset(), generic.reset()
+        obs, _, obs_generic = lean.reset(), gym_twin.reset(), generic.reset()
         np.testing.assert_array_equal(_dict_state(obs), gym_twin.state_vector())
         np.testing.assert_array_equal(_dict_state(obs_generic), generic.state_vector())
         for a in actions:

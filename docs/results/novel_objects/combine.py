@@ -24,13 +24,15 @@ POLICIES = {
     "s0_obstacles": "shipped obstacle stage (the chain's last), seed 0",
     "s1_obstacles": "shipped obstacle stage, seed 1",
 }
-#: Leave-one-out stage -> (held-out object, the shipped base's result file on that object's own task on R).
+#: Leave-one-out stage -> (held-out object, the shipped base's result file, seed {k}, on that object's own task on R).
 HELD_OUT = {
-    "without_cube": ("6 cm cube", "s0_cube_R.json"),
-    "without_screwdriver": ("screwdriver", "s0_PandaGraspScrewdriver_R.json"),
-    "without_cylinder": ("cylinder", "s0_PandaGraspCylinder_R.json"),
-    "without_small_cube": ("4 cm cube", "s0_PandaGraspSmallCube_R.json"),
+    "without_cube": ("6 cm cube", "s{k}_cube_R.json"),
+    "without_screwdriver": ("screwdriver", "s{k}_PandaGraspScrewdriver_R.json"),
+    "without_cylinder": ("cylinder", "s{k}_PandaGraspCylinder_R.json"),
+    "without_small_cube": ("4 cm cube", "s{k}_PandaGraspSmallCube_R.json"),
 }
+#: Training seeds of the leave-one-out stages: record prefix ("" for seed 0, as run.sh writes them).
+LOO_SEEDS = {0: "", 1: "seed_1_"}
 
 
 #: Straight-descent records (file stem -> row label), novel scene; and the cube conditions beside the shipped base's.
@@ -77,17 +79,20 @@ def main() -> None:
         if result:
             print(novel_row(label, result))
     for stage in HELD_OUT:
-        result = load(LOO / f"{stage}_novel.json")
-        if result:
-            print(novel_row(f"base trained {stage.replace('_', ' ')}, seed 0", result))
+        for k, prefix in LOO_SEEDS.items():
+            result = load(LOO / f"{prefix}{stage}_novel.json")
+            if result:
+                print(novel_row(f"base trained {stage.replace('_', ' ')}, seed {k}", result))
     print()
-    print("| held-out object (its own task on R) | base trained without it | its failures | shipped base (all four), seed 0 |")
+    print("| held-out object (its own task on R) | base trained without it, seed 0 / 1 | its failures, seed 0; seed 1 "
+          "| shipped base (all four), seed 0 / 1 |")
     print("|---|---|---|---|")
     for stage, (name, shipped_file) in HELD_OUT.items():
-        result = load(LOO / f"{stage}_heldout.json")
-        shipped = load(SHIPPED_BASE / shipped_file)
-        if result:
-            print(f"| {name} | {lifts(result)} | {failures(result)} | {lifts(shipped) if shipped else '-'} |")
+        results = [load(LOO / f"{prefix}{stage}_heldout.json") for prefix in LOO_SEEDS.values()]
+        shipped = [load(SHIPPED_BASE / shipped_file.format(k=k)) for k in LOO_SEEDS]
+        if any(results):
+            misses = "; ".join(failures(r) if r else "-" for r in results)
+            print(f"| {name} | {per_seed(results)} | {misses} | {per_seed(shipped)} |")
     print()
     print("| policy | all | " + " | ".join(NOVEL) + " |")
     print("|---|---|" + "---|" * len(NOVEL))
