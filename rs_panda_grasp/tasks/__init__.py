@@ -13,6 +13,7 @@ from rs_panda_grasp.tasks.mixed import OBJECT_FAMILIES, PandaGraspAnyObject
 from rs_panda_grasp.tasks.moving_cube import PandaGraspMovingCube
 from rs_panda_grasp.tasks.novel import NOVEL_FAMILIES, PandaGraspNovelObject
 from rs_panda_grasp.tasks.obstacles import PandaGraspAnyObjectObstacles, PandaGraspObstacles
+from rs_panda_grasp.tasks.primitives import PRIMITIVE_FAMILIES, PandaGraspPrimitives
 from rs_panda_grasp.tasks.screwdriver import PandaGraspScrewdriver
 
 #: The shipped tasks, by robosuite name.
@@ -28,6 +29,7 @@ TASKS = {
         PandaGraspAnyObject,
         PandaGraspAnyObjectObstacles,
         PandaGraspNovelObject,
+        PandaGraspPrimitives,
     )
 }
 
@@ -45,6 +47,7 @@ __all__ = [
     "NOVEL_FAMILIES",
     "OBJECT_FAMILIES",
     "PAPER_Q0",
+    "PRIMITIVE_FAMILIES",
     "STATE_DIM",
     "STATE_LAYOUT",
     "TASKS",
@@ -57,6 +60,7 @@ __all__ = [
     "PandaGraspMovingCube",
     "PandaGraspNovelObject",
     "PandaGraspObstacles",
+    "PandaGraspPrimitives",
     "PandaGraspScrewdriver",
     "PandaGraspSmallCube",
 ]
