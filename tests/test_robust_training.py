@@ -19,8 +19,9 @@ from rs_panda_grasp.tasks import TASKS
 from rs_panda_grasp.train import build_model, evaluate, make_vec_env
 
 
-#: The scenes that hold several objects and draw one per episode (Table 1's four; the five novel ones).
-MULTI_OBJECT_SCENES = ("PandaGraspAnyObject", "PandaGraspNovelObject")
+#: The scenes that hold several objects and draw one per episode (Table 1's four; the five novel ones; Table 1's
+#: and three primitives).
+MULTI_OBJECT_SCENES = ("PandaGraspAnyObject", "PandaGraspNovelObject", "PandaGraspPrimitives")
 
 
 @pytest.mark.parametrize("scene", MULTI_OBJECT_SCENES)
@@ -76,7 +77,7 @@ def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_draw
 
 @pytest.mark.parametrize("scene,family", [(scene, family) for scene in MULTI_OBJECT_SCENES for family in TASKS[scene].families])
 def test_stateless_teacher_lifts_every_object_from_a_randomised_start(scene, family):
-    """Every object of both scenes, the novel ones too: a policy's miss on one is the policy's, not the object's."""
+    """Every object of every scene, the novel ones too: a policy's miss on one is the policy's, not the object's."""
     env = GraspGymEnv(scene, objects=[family], object_xy_range=[0.08, 0.08], joint_noise=0.02)
     env.reset(seed=3)
     script = ScriptedGrasp(stateless=True, hold_rotation=nominal_hand_rotation(env.env))
