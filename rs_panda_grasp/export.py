@@ -32,6 +32,7 @@ import torch as th
 from torch import nn
 
 from rs_panda_grasp.files import atomic_file
+from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
 
 #: File formats by suffix.
 FORMATS = {".onnx": "onnx", ".pt": "torchscript"}
@@ -47,15 +48,22 @@ class ExportError(Exception):
 class DeployablePolicy(nn.Module):
     """Raw state -> normalised -> actor -> deterministic action in [-1, 1], as one torch module."""
 
-    def __init__(self, actor: nn.Module, mean: np.ndarray, var: np.ndarray, clip_obs: float, squash: bool) -> None:
+    def __init__(self, actor: nn.Module, mean: np.ndarray, var: np.ndarray, clip_obs: float, squash: bool,
+                 sees_object_orientation: bool = True) -> None:
         super().__init__()
         self.actor = actor
         self.register_buffer("obs_mean", th.as_tensor(mean, dtype=th.float32))
         self.register_buffer("obs_std", th.as_tensor(np.sqrt(var + VECNORM_EPSILON), dtype=th.float32))
+        self.register_buffer("upright_quat", th.as_tensor(UPRIGHT_QUAT_XYZW, dtype=th.float32))
         self.clip_obs = float(clip_obs)
         self.squash = bool(squash)
+        #: False (trained with observe_object_orientation false): the graph feeds the upright quaternion.
+        self.sees_object_orientation = bool(sees_object_orientation)
 
     def forward(self, state: th.Tensor) -> th.Tensor:
+        if not self.sees_object_orientation:
+            upright = self.upright_quat.expand(state.shape[0], -1)
+            state = th.cat([state[:, : OBJECT_QUAT.start], upright, state[:, OBJECT_QUAT.stop :]], dim=1)
         x = th.clamp((state - self.obs_mean) / self.obs_std, -self.clip_obs, self.clip_obs)
         mean = self.actor(x)
         return th.tanh(mean) if self.squash else th.clamp(mean, -1.0, 1.0)
@@ -121,7 +129,8 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
 
         actor, squash = _PPOActorMean(model.policy), squash_mode(stage_config.get("policy") or {}) != "none"
     rms = vecnorm.obs_rms
-    module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash).eval()
+    sees = observes_object_orientation(stage_config.get("env_options"))
+    module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash, sees).eval()
     return module, metadata(ckpt.directory, stage_config)
 
 
@@ -147,6 +156,9 @@ def metadata(source: Path, stage_config: dict[str, Any]) -> dict[str, Any]:
                 "layout": {k: [v.start, v.stop] for k, v in STATE_LAYOUT.items()},
                 "frames": "world frame; quaternions (x, y, z, w); velocities of the grip site",
                 "normalisation": "included (the checkpoint's running mean and variance, clipped)",
+                "object_orientation": ("read from the input" if observes_object_orientation(options) else
+                                       "ignored: trained with observe_object_orientation false, the graph feeds the "
+                                       "upright quaternion (0, 0, 0, 1); only the object's position is needed"),
             },
             "output": {
                 "name": "action",

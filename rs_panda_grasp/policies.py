@@ -16,7 +16,14 @@ from rs_panda_grasp.rewards import joint_limit_band
 from rs_panda_grasp.rollout import Policy
 from rs_panda_grasp.scripted import ScriptedGrasp
 from rs_panda_grasp.tasks.base import PandaGraspEnv
-from rs_panda_grasp.tasks.state import ACTION_DIM, ARM_DOF, STATE_DIM
+from rs_panda_grasp.tasks.state import (
+    ACTION_DIM,
+    ARM_DOF,
+    OBJECT_QUAT,
+    STATE_DIM,
+    UPRIGHT_QUAT_XYZW,
+    observes_object_orientation,
+)
 
 BUILTIN = ("scripted", "teacher", "random", "zero", "limit_exit")
 __all__ = [
@@ -159,11 +166,15 @@ class CheckpointPolicy:
             )
         self.name = str(self.path)
         self.tanh = tanh_in_env(self.stage_config)  # the policy acts in pre-tanh space (squash: env)
+        self.sees_object_orientation = observes_object_orientation(self.env_options)
 
     def reset(self, env: PandaGraspEnv) -> None:
         pass
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
+        if not self.sees_object_orientation:  # trained blind to it: blind on any task
+            obs = obs.copy()
+            obs[OBJECT_QUAT] = UPRIGHT_QUAT_XYZW
         normed = self.normalizer.normalize_obs(obs[None, :].astype(np.float32))
         action, _ = self.model.predict(normed, deterministic=True)
         action = np.asarray(action, dtype=np.float64).reshape(-1)

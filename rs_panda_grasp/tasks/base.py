@@ -66,7 +66,7 @@ __all__ = [
 _JOINT_NOISE_LIMIT_MARGIN = 1e-3
 _OPTION_ATTRIBUTES = (
     "object_xy", "object_offset", "object_xy_range", "joint_noise", "grasp_friction_range", "object_mass_range", "distance_scale", "velocity_radius", "lift_switch_distance",
-    "lift_height", "joint_limit_tolerance", "contact_geoms", "terminate_on_success", "lean_step", "physics_timestep", "initial_qpos",
+    "lift_height", "joint_limit_tolerance", "contact_geoms", "observe_object_orientation", "terminate_on_success", "lean_step", "physics_timestep", "initial_qpos",
 )
 
 

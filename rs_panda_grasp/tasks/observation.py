@@ -112,4 +112,6 @@ class StateObservation:
         mujoco.mj_objectVelocity(self._mj_model, self._mj_data, _SITE, self._grip_site, vel6, 0)
         compiled.assemble_state(s, self._arm_qvel_view, self._finger_qpos_view, self._grip_xpos_view, quat, vel6,
                                 self._object_xpos_view, self._object_xquat_view)
+        if not self.observe_object_orientation:
+            s[S.OBJECT_QUAT] = S.UPRIGHT_QUAT_XYZW
         return s

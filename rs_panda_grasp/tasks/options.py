@@ -86,6 +86,12 @@ class TaskOptions:
     #: PPO probe learned to press the open fingers' outsides against the cube: "both fingers
     #: touching" on 402 of 600 steps with the gripper fully open and nothing lifted.
     contact_geoms: str = "pads"
+    #: False: the state's object quaternion reads the object at rest, upright (x y z w = 0 0 0 1), at every
+    #: step, so the policy cannot key on how the object turns in the grasp; the state stays 46-dim (checkpoints,
+    #: export and deploy unchanged), and a real cell then needs the object's position only. Why: the bases
+    #: trained without the screwdriver lift it far more often when their state holds its quaternion at the
+    #: value of its start (docs/results/leave_one_out/quat_probe.py). True: the paper's state.
+    observe_object_orientation: bool = True
     #: End the episode at the first successful step. False: the paper runs fixed 600-step episodes
     #: and reports the number of steps with success.
     terminate_on_success: bool = False
@@ -169,6 +175,9 @@ class TaskOptions:
         self.joint_limit_tolerance = float(self.joint_limit_tolerance)
         if self.contact_geoms not in ("pads", "fingers"):
             raise ValueError(f"contact_geoms must be 'pads' or 'fingers', got {self.contact_geoms!r}")
+        if not isinstance(self.observe_object_orientation, (bool, np.bool_)):
+            raise ValueError(f"observe_object_orientation must be true or false, got {self.observe_object_orientation!r}")
+        self.observe_object_orientation = bool(self.observe_object_orientation)
         self.terminate_on_success = bool(self.terminate_on_success)
         self.lean_step = bool(self.lean_step)
         dt, freq = self.physics_timestep, self.control_freq

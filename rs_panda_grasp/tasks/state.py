@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Mapping
+from typing import Any
 
 #: Layout of the 46-dim state (paper Eq. 8, in the order of the authors' code).
 #: Quaternions are robosuite's (x, y, z, w); velocities are world-frame, at the grip site.
@@ -35,6 +37,19 @@ EEF_QUAT_XYZ = slice(STATE_LAYOUT["eef_quat"].start, STATE_LAYOUT["eef_quat"].st
 EEF_QUAT_W = STATE_LAYOUT["eef_quat"].stop - 1
 OBJECT_QUAT_XYZ = slice(STATE_LAYOUT["object_quat"].start, STATE_LAYOUT["object_quat"].stop - 1)
 OBJECT_QUAT_W = STATE_LAYOUT["object_quat"].stop - 1
+OBJECT_QUAT = STATE_LAYOUT["object_quat"]
+#: The object quaternion of every object at rest on the table (x y z w), which the state reads with
+#: ``observe_object_orientation=False``.
+UPRIGHT_QUAT_XYZW = (0.0, 0.0, 0.0, 1.0)
+
+
+def observes_object_orientation(env_options: Mapping[str, Any] | None) -> bool:
+    """Whether a policy trained with these task options saw the object's orientation (``observe_object_orientation``).
+
+    A policy trained without it is fed the upright quaternion wherever it runs (evaluation on another task, video,
+    the exported graph): the real one would be an input it never saw.
+    """
+    return bool((env_options or {}).get("observe_object_orientation", True))
 #: The grip site's linear then angular velocity: the 6 numbers r_v reads.
 EEF_VELOCITY = slice(STATE_LAYOUT["eef_linvel"].start, STATE_LAYOUT["eef_angvel"].stop)
 
