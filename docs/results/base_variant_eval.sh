@@ -1,0 +1,31 @@
+#!/bin/bash
+# A base recipe's variant beside the shipped bases (trained on the four Table 1 objects, seeing the object's
+# orientation), 200 episodes from q0, seeds 424242-424441: the commands and episodes of the shipped bases' rows
+# (docs/results/recommended/base_eval_mean_rounds4/, docs/results/novel_objects/, docs/results/leave_one_out/).
+#   D=docs/results/primitives RUNS=/tmp/prim_runs/recommended_primitives docs/results/base_variant_eval.sh base [SEED]
+#   D=docs/results/no_object_orientation RUNS=/tmp/blind_runs/recommended_no_object_orientation ... base [SEED]
+# RUNS: where the run is (these records were made with RUNS under /tmp, where they trained; see the README for the
+# shipped copies, runs/recommended_primitives and runs/recommended_no_object_orientation).
+#   base [SEED]                  the novel objects on R, each Table 1 object on R in its own task, the nominal cube
+#                                with 2% joint noise
+#   without_screwdriver [SEED]   the held-out screwdriver on R, the novel objects on R
+# SEED 0 (default) or 1 (curriculum --seed 1: RUNS/seed_1/STAGE, records prefixed seed_1_).
+cd "$(dirname "$0")/../.." || exit 1
+D=${D:?set D, the records folder}
+RUNS=${RUNS:?set RUNS, the run folder}
+mkdir -p $D
+R='--env-option object_xy_range=[0.08,0.08] --env-option joint_noise=0.02'
+N='--episodes 200 --seed 424242 --workers 1'
+ev() { name=$1; shift; [ -f $D/$name.json ] && return; OMP_NUM_THREADS=1 .venv/bin/python -m rs_panda_grasp.evaluate "$@" $N --json $D/$name.json > $D/$name.txt 2>&1; tail -1 $D/$name.txt; }
+stage=${1:?base_variant_eval.sh base|without_screwdriver [SEED]}
+if [ "${2:-0}" = 1 ]; then dir=$RUNS/seed_1/$stage; p=seed_1_; else dir=$RUNS/$stage; p=; fi
+case $stage in
+  base)
+    ev ${p}base_novel $dir --env PandaGraspNovelObject $R
+    ev ${p}base_cube_R $dir --env PandaGraspCube $R
+    ev ${p}base_cube_noise $dir --env PandaGraspCube --env-option joint_noise=0.02
+    for task in PandaGraspSmallCube PandaGraspCylinder PandaGraspScrewdriver; do ev ${p}base_${task}_R $dir --env $task $R; done ;;
+  without_screwdriver)
+    ev ${p}without_screwdriver_heldout $dir --env PandaGraspScrewdriver $R
+    ev ${p}without_screwdriver_novel $dir --env PandaGraspNovelObject $R ;;
+esac
