@@ -351,6 +351,8 @@ def evaluate(
         **summarise(per_episode),
         "per_episode": per_episode,
     }
+    if not getattr(probe, "sees_object_orientation", True):  # it feeds itself the upright quaternion, whatever the task
+        result["policy_object_orientation"] = "ignored (trained with observe_object_orientation false)"
     if traces:
         result["trace"] = traces[0]
     return result

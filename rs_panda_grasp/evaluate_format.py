@@ -68,7 +68,8 @@ def format_result(result: dict) -> str:
         [
             f"{result['checkpoint']} on {result['env']} "
             + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward")
-            + "".join(f"\n  perturbed          {k}={v}" for k, v in result.get("perturbations", {}).items()),
+            + "".join(f"\n  perturbed          {k}={v}" for k, v in result.get("perturbations", {}).items())
+            + (f"\n  object orientation {result['policy_object_orientation']}" if "policy_object_orientation" in result else ""),
             _success_line(result),
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",
             f"  steps with success {result['mean_success_steps']:.1f} per episode",

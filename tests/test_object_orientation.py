@@ -13,6 +13,8 @@ import pytest
 import yaml
 
 from rs_panda_grasp.curriculum import main as curriculum
+from rs_panda_grasp.evaluate import evaluate
+from rs_panda_grasp.evaluate_format import format_result
 from rs_panda_grasp.export import ExportedPolicy, main as export_main
 from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.policies import CheckpointPolicy
@@ -109,3 +111,15 @@ def test_a_blind_policy_acts_the_same_whatever_quaternion_it_is_given_and_its_ex
     assert export_main([str(stages["seeing"]), "-o", str(out_seeing)]) == 0
     assert json.loads((tmp_path / "seeing.onnx.json").read_text())["input"]["object_orientation"] == "read from the input"
     np.testing.assert_allclose(ExportedPolicy(out_seeing).act_batch(turned), [seeing(s) for s in turned], atol=1e-5, rtol=0)
+
+
+def test_evaluation_on_another_task_keeps_the_policy_blind_and_says_so(stages):
+    """``evaluate --env`` drops the training task's options; the blind policy still ignores the quaternion."""
+    blind = evaluate(str(stages["blind"]), env_name="PandaGraspScrewdriver", env_options={"horizon": 30}, episodes=2, seed=3, workers=1)
+    assert "observe_object_orientation" not in blind["env_options"]
+    assert blind["policy_object_orientation"].startswith("ignored") and "object orientation ignored" in format_result(blind)
+    told = evaluate(str(stages["blind"]), env_name="PandaGraspScrewdriver",
+                    env_options={"horizon": 30, "observe_object_orientation": False}, episodes=2, seed=3, workers=1)
+    assert [e["return"] for e in told["per_episode"]] == [e["return"] for e in blind["per_episode"]]
+    seeing = evaluate(str(stages["seeing"]), env_name="PandaGraspScrewdriver", env_options={"horizon": 30}, episodes=1, seed=3, workers=1)
+    assert "policy_object_orientation" not in seeing
