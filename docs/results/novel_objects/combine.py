@@ -1,7 +1,8 @@
 """The zero-shot tables: lifts per novel object (PandaGraspNovelObject on R, 200 episodes, seeds 424242-424441)
 for every policy evaluated here, then the leave-one-out bases (docs/results/leave_one_out/) on the Table 1
 object each never met, beside the shipped base (trained on all four) on the same 200 episodes; then the bases
-taught by a straight-descending teacher (docs/results/straight_descent/) beside the shipped bases.
+taught by a straight-descending teacher (docs/results/straight_descent/) beside the shipped bases; last the base recipe's
+variants (docs/results/no_object_orientation/, docs/results/primitives/: docs/results/base_variant_eval.sh).
 
     python docs/results/novel_objects/combine.py      (reads the JSON files beside it and in ../leave_one_out/)
 """
@@ -45,6 +46,19 @@ STRAIGHT_NOVEL = {
 CUBE_CONDITIONS = {
     "6 cm cube on R": ("{prefix}base_cube_R.json", "s{k}_cube_R.json"),
     "nominal cube, 2% joint noise": ("{prefix}base_cube_noise.json", "s{k}_cube_noise.json"),
+}
+
+#: The base recipe's variants evaluated by docs/results/base_variant_eval.sh: records folder -> what differs.
+VARIANTS = {
+    "no_object_orientation": "blind to the object's orientation (observe_object_orientation: false)",
+    "primitives": "trained with three primitives beside Table 1 (PandaGraspPrimitives)",
+}
+#: Their Table 1 rows: condition -> (the variant's file, {prefix}; the shipped base's file for seed {k}).
+VARIANT_CONDITIONS = {
+    **CUBE_CONDITIONS,
+    "4 cm cube on R": ("{prefix}base_PandaGraspSmallCube_R.json", "s{k}_PandaGraspSmallCube_R.json"),
+    "cylinder on R": ("{prefix}base_PandaGraspCylinder_R.json", "s{k}_PandaGraspCylinder_R.json"),
+    "screwdriver on R": ("{prefix}base_PandaGraspScrewdriver_R.json", "s{k}_PandaGraspScrewdriver_R.json"),
 }
 
 
@@ -107,6 +121,35 @@ def main() -> None:
         mine = [load(STRAIGHT / ours.format(prefix="" if k == 0 else f"seed_{k}_")) for k in (0, 1)]
         shipped = [load(SHIPPED_BASE / theirs.format(k=k)) for k in (0, 1)]
         print(f"| {condition} | {per_seed(mine)} | {per_seed(shipped)} |")
+
+    variants()
+
+
+def variants() -> None:
+    """The variants' novel-object rows, their held-out screwdriver and their Table 1 rows beside the shipped bases'."""
+    print()
+    print("| policy | all | " + " | ".join(NOVEL) + " |")
+    print("|---|---|" + "---|" * len(NOVEL))
+    for folder, label in VARIANTS.items():
+        for stage, what in (("base", "base"), ("without_screwdriver", "base without the screwdriver")):
+            for k, prefix in LOO_SEEDS.items():
+                result = load(HERE.parent / folder / f"{prefix}{stage}_novel.json")
+                if result:
+                    print(novel_row(f"{what}, {label}, seed {k}", result))
+    print()
+    print("| condition (200 episodes) | " + " | ".join(f"{label}, seed 0 / 1" for label in VARIANTS.values())
+          + " | shipped base, seed 0 / 1 |")
+    print("|---|" + "---|" * (len(VARIANTS) + 1))
+    held = [[load(HERE.parent / folder / f"{prefix}without_screwdriver_heldout.json") for prefix in LOO_SEEDS.values()]
+            for folder in VARIANTS]
+    loo = [load(LOO / f"{prefix}without_screwdriver_heldout.json") for prefix in LOO_SEEDS.values()]
+    print("| screwdriver on R, held out of training | " + " | ".join(per_seed(r) for r in held)
+          + f" | (the leave-one-out base: {per_seed(loo)}) |")
+    for condition, (ours, theirs) in VARIANT_CONDITIONS.items():
+        cells = [per_seed([load(HERE.parent / folder / ours.format(prefix=prefix)) for prefix in LOO_SEEDS.values()])
+                 for folder in VARIANTS]
+        shipped = [load(SHIPPED_BASE / theirs.format(k=k)) for k in LOO_SEEDS]
+        print(f"| {condition} | " + " | ".join(cells) + f" | {per_seed(shipped)} |")
 
 
 if __name__ == "__main__":
