@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 import robosuite
+from object_checks import assert_rests_where_it_starts
 
 from rs_panda_grasp.gym_env import make_task
 from rs_panda_grasp.tasks import novel, primitives
@@ -51,7 +52,7 @@ def test_the_scene_holds_table_1_and_the_primitives_and_none_is_a_novel_test_obj
 def test_each_primitive_is_its_size_and_mass_and_rests_where_it_starts(family):
     env = make_task("PandaGraspPrimitives", {"objects": [family]})
     env.reset()
-    m, d = env._mj_model, env._mj_data
+    m = env._mj_model
     body = env._object_body
     assert m.body_mass[body] == pytest.approx(1000.0 * VOLUMES[family], rel=1e-6)
     length, width, height = EXTENT[family]
@@ -63,13 +64,5 @@ def test_each_primitive_is_its_size_and_mass_and_rests_where_it_starts(family):
     else:
         assert m.geom_type[geom] == mujoco.mjtGeom.mjGEOM_CYLINDER
         np.testing.assert_allclose(2 * size[:2], [width, height], rtol=1e-12)
-    start = d.xpos[body].copy()
-    assert start[2] - env.table_top_z == pytest.approx(height / 2, abs=1e-9)  # the centre half its height up
-    hold = np.zeros(8)
-    hold[7] = -1.0
-    for _ in range(100):
-        env.step_vector(hold)
-    moved = d.xpos[body] - start
-    assert np.abs(moved[:2]).max() < 1e-4, moved  # the tall box and the thin cylinder stand, nothing slides
-    assert abs(moved[2]) < 2e-3, moved  # settles into the contact, as the Table 1 objects do
+    assert_rests_where_it_starts(env, height)
     env.close()
