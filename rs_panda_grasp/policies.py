@@ -19,9 +19,8 @@ from rs_panda_grasp.tasks.base import PandaGraspEnv
 from rs_panda_grasp.tasks.state import (
     ACTION_DIM,
     ARM_DOF,
-    OBJECT_QUAT,
     STATE_DIM,
-    UPRIGHT_QUAT_XYZW,
+    hide_object_orientation,
     observes_object_orientation,
 )
 
@@ -174,7 +173,7 @@ class CheckpointPolicy:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         if not self.sees_object_orientation:  # trained blind to it: blind on any task
             obs = obs.copy()
-            obs[OBJECT_QUAT] = UPRIGHT_QUAT_XYZW
+            hide_object_orientation(obs)
         normed = self.normalizer.normalize_obs(obs[None, :].astype(np.float32))
         action, _ = self.model.predict(normed, deterministic=True)
         action = np.asarray(action, dtype=np.float64).reshape(-1)

@@ -113,5 +113,5 @@ class StateObservation:
         compiled.assemble_state(s, self._arm_qvel_view, self._finger_qpos_view, self._grip_xpos_view, quat, vel6,
                                 self._object_xpos_view, self._object_xquat_view)
         if not self.observe_object_orientation:
-            s[S.OBJECT_QUAT] = S.UPRIGHT_QUAT_XYZW
+            S.hide_object_orientation(s)
         return s
