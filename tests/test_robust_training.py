@@ -52,6 +52,17 @@ def test_any_object_draws_every_family_without_rebuilding_and_points_ids_at_it(s
         GraspGymEnv(scene, objects=["teapot"])
 
 
+def test_a_family_listed_twice_is_drawn_twice_as_often():
+    """configs/recommended_blind_primitives.yaml weights its mix this way: the draw is uniform over the list."""
+    env = GraspGymEnv("PandaGraspAnyObject", objects=["cube", "cube", "small_cube"])
+    seen = Counter()
+    for seed in range(300):
+        env.reset(seed=seed)
+        seen[env.env.active_family] += 1
+    assert set(seen) == {"cube", "small_cube"}
+    assert 0.58 < seen["cube"] / 300 < 0.75  # 2/3 expected; binomial sd 0.027
+
+
 @pytest.mark.parametrize("scene", MULTI_OBJECT_SCENES)
 def test_parked_objects_are_out_of_the_physics_and_each_collides_again_when_drawn(scene):
     """Parked: no contact, no motion. Drawn after being parked: rests on the table, not through it."""

@@ -50,7 +50,8 @@ class PandaGraspAnyObject(PandaGraspEnv):
     """Grasp and lift one of the Table 1 objects, drawn uniformly per episode.
 
     Option ``objects``: the families to draw from (default all of ``OBJECT_FAMILIES``); a single
-    family gives that object in this scene (useful to evaluate per object on one model).
+    family gives that object in this scene (useful to evaluate per object on one model). The draw is
+    uniform over the list, so a family listed twice is drawn twice as often (a training mix's weights).
     """
 
     description = "one of the four Table 1 objects, drawn per episode (option objects); the others parked off the table"
