@@ -205,3 +205,6 @@ def test_docs_list_every_task_with_its_picture():
     for name in TASKS:
         png = docs / "img" / f"{name}.png"
         assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    readme = (docs.parent / "README.md").read_text()
+    listed = {line.split("`")[1] for line in readme.splitlines() if line.startswith("| `PandaGrasp")}
+    assert listed >= set(TASKS), f"README's task table lacks {sorted(set(TASKS) - listed)}"
