@@ -2,7 +2,8 @@
 # (configs/recommended_no_object_orientation.yaml) on the Table 1 objects plus the three primitive shapes
 # (configs/recommended_primitives.yaml), with the 6 cm cube drawn twice as often as each other object.
 #   python -m rs_panda_grasp.curriculum configs/recommended_blind_primitives.yaml [--seed 1]
-# output: runs/recommended_blind_primitives/base/ (results: README "Objects the policy never met")
+# output: runs/recommended_blind_primitives/{base,redundancy,smoothing,obstacles}/ (results: README "Objects the policy
+# never met")
 # Why each part, measured on 200 episodes on R (seeds 424242+, README):
 #   blind        the state's object quaternion reads upright: the held-out screwdriver 200 / 200 (seeds 0 / 1) against
 #                the leave-one-out bases' 149 / 126, and the rolling ball of PandaGraspNovelObject 46 of 46; but the
@@ -11,7 +12,12 @@
 #                spot with 2% joint noise (shipped base 191 / 196).
 #   cube x2      `objects` is drawn uniformly per episode, so a family listed twice is drawn twice as often: the 6 cm
 #                cube gets 2/8 of the episodes, the shipped base's 1/4, and each other object 1/8.
-# Same budget and recipe as the shipped base (DAgger 8 rounds of 100 episodes, PPO 300k steps).
+# Same budget and recipe as the shipped base (DAgger 8 rounds of 100 episodes, PPO 300k steps), and then configs/
+# recommended.yaml's three fine-tuning stages as they are there (teachers, weights, budgets, selection), each blind as
+# the base, redundancy and smoothing on this base's scene and mix, the obstacle stage on recommended.yaml's obstacle
+# scene (PandaGraspAnyObjectObstacles holds the Table 1 objects only). Their teachers on this scene and mix, on R,
+# 100 episodes (seeds 777+): redundancy's 100/100, smoothing's 98/100 (recommended.yaml's: 100/100 and 96/100 on
+# Table 1).
 run: recommended_blind_primitives
 defaults:
   env: PandaGraspPrimitives
@@ -33,3 +39,36 @@ defaults:
   pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 4, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
 stages:
   - name: base
+  # The fine-tuning stages' DAgger as in recommended.yaml: the policy acts from the first round, one worker.
+  - name: redundancy
+    start_from: base
+    pretrain: {rounds: 4, episodes_per_round: 100, mean_rounds: 0, workers: 1, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0}}
+  - name: smoothing
+    start_from: redundancy
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher:
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0, smoothness: 3.0}}
+  - name: obstacles
+    start_from: smoothing
+    env: PandaGraspAnyObjectObstacles
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+    timesteps: 240000
+    env_options:
+      object_xy_range: [0.11, 0.11]
+      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+      obstacle_probability: 0.75
+      reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
+    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
