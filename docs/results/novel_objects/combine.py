@@ -52,6 +52,24 @@ CUBE_CONDITIONS = {
 VARIANTS = {
     "no_object_orientation": "blind to the object's orientation (observe_object_orientation: false)",
     "primitives": "trained with three primitives beside Table 1 (PandaGraspPrimitives)",
+    "blind_primitives": "both, the 6 cm cube drawn twice as often (configs/recommended_blind_primitives.yaml)",
+}
+#: The chain of configs/recommended_blind_primitives.yaml beside the shipped chain's records, stage by stage: row ->
+#: (its file, the shipped chain's file; {prefix} "" or "seed_1_", {k} the seed). The shipped rows are those the README's
+#: results quote (docs/results/recommended/chain_mean_rounds4/, chain_weight3/; novel objects here).
+CHAIN = HERE.parent / "blind_primitives"
+SHIPPED_CHAIN = HERE.parent / "recommended"
+CHAIN_ROWS = {
+    "base": ("{prefix}base_any_R.json", "chain_mean_rounds4/s{k}_base_any_R.json"),
+    "redundancy": ("{prefix}redundancy_any_R.json", "chain_mean_rounds4/s{k}_redundancy_any_R.json"),
+    "smoothing": ("{prefix}smoothing_any_R.json", "chain_weight3/s{k}_smoothing_any_R.json"),
+    "obstacles": ("{prefix}obstacles_any_R.json", "chain_weight3/s{k}_obstacles_any_R.json"),
+}
+CHAIN_NOVEL = {"base": "{prefix}base_novel.json", "redundancy": "{prefix}redundancy_novel.json",
+               "smoothing": "{prefix}smoothing_novel.json", "obstacles": "{prefix}obstacles_novel.json"}
+CHAIN_OBSTACLES = {
+    "the paper's obstacle scene, 2% joint noise": ("{prefix}obstacles_obstacle_scene.json", "chain_weight3/s{k}_obstacles_obstacle_scene.json"),
+    "any object on R with the cylinders": ("{prefix}obstacles_any_R_with_obstacles.json", "chain_weight3/s{k}_obstacles_any_R_with_obstacles.json"),
 }
 #: Their Table 1 rows: condition -> (the variant's file, {prefix}; the shipped base's file for seed {k}).
 VARIANT_CONDITIONS = {
@@ -123,6 +141,7 @@ def main() -> None:
         print(f"| {condition} | {per_seed(mine)} | {per_seed(shipped)} |")
 
     variants()
+    chain()
 
 
 def variants() -> None:
@@ -150,6 +169,41 @@ def variants() -> None:
                  for folder in VARIANTS]
         shipped = [load(SHIPPED_BASE / theirs.format(k=k)) for k in LOO_SEEDS]
         print(f"| {condition} | " + " | ".join(cells) + f" | {per_seed(shipped)} |")
+
+
+def stage_cells(results: list, base: list) -> str:
+    """Lifts, band share, and mean |qddot| and torque smoothness as shares of the same seed's base, per seed."""
+    cells = []
+    for r, b in zip(results, base):
+        if not r:
+            cells.append("-")
+            continue
+        cell = f"{lifts(r)}, band {r['joint_limit_step_percent']:.1f}%"
+        if b:
+            cell += f", qddot {r['mean_abs_qacc'] / b['mean_abs_qacc']:.0%}, torque {r['torque_smoothness'] / b['torque_smoothness']:.0%}"
+        cells.append(cell)
+    return " / ".join(cells)
+
+
+def chain() -> None:
+    """The blind-primitives chain beside the shipped chain: any Table 1 object on R, the novel objects, the obstacles."""
+    seeds = LOO_SEEDS
+    ours = {st: [load(CHAIN / f.format(prefix=p)) for p in seeds.values()] for st, (f, _) in CHAIN_ROWS.items()}
+    theirs = {st: [load(SHIPPED_CHAIN / g.format(k=k)) for k in seeds] for st, (_, g) in CHAIN_ROWS.items()}
+    print()
+    print("| stage, any Table 1 object on R (seed 0 / 1; shares of the same chain's base) | blind primitives chain "
+          "| shipped chain | novel objects on R, blind primitives / shipped |")
+    print("|---|---|---|---|")
+    for st in CHAIN_ROWS:
+        novel = per_seed([load(CHAIN / CHAIN_NOVEL[st].format(prefix=p)) for p in seeds.values()])
+        shipped_novel = per_seed([load(HERE / f"s{k}_{st}.json") for k in seeds])
+        print(f"| {st} | {stage_cells(ours[st], ours['base'])} | {stage_cells(theirs[st], theirs['base'])} "
+              f"| {novel} ; {shipped_novel} |")
+    for condition, (f, g) in CHAIN_OBSTACLES.items():
+        cells = []
+        for results in ([load(CHAIN / f.format(prefix=p)) for p in seeds.values()], [load(SHIPPED_CHAIN / g.format(k=k)) for k in seeds]):
+            cells.append(" / ".join(f"{lifts(r)}, {r['episodes_with_collision']} with a collision" if r else "-" for r in results))
+        print(f"| obstacle stage: {condition} | {cells[0]} | {cells[1]} | |")
 
 
 if __name__ == "__main__":
