@@ -55,6 +55,8 @@ def observes_object_orientation(env_options: Mapping[str, Any] | None) -> bool:
 def hide_object_orientation(state: Any) -> None:
     """Write the upright quaternion into ``state``'s object-orientation entries, in place (the last axis is the state's)."""
     state[..., OBJECT_QUAT] = UPRIGHT_QUAT_XYZW
+
+
 #: The grip site's linear then angular velocity: the 6 numbers r_v reads.
 EEF_VELOCITY = slice(STATE_LAYOUT["eef_linvel"].start, STATE_LAYOUT["eef_angvel"].stop)
 

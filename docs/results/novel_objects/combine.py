@@ -2,7 +2,8 @@
 for every policy evaluated here, then the leave-one-out bases (docs/results/leave_one_out/) on the Table 1
 object each never met, beside the shipped base (trained on all four) on the same 200 episodes; then the bases
 taught by a straight-descending teacher (docs/results/straight_descent/) beside the shipped bases; last the base recipe's
-variants (docs/results/no_object_orientation/, docs/results/primitives/: docs/results/base_variant_eval.sh).
+variants (docs/results/no_object_orientation/, docs/results/primitives/, docs/results/blind_primitives/:
+docs/results/base_variant_eval.sh), and the blind-primitives chain stage by stage beside the shipped chain.
 
     python docs/results/novel_objects/combine.py      (reads the JSON files beside it and in ../leave_one_out/)
 """
@@ -65,8 +66,6 @@ CHAIN_ROWS = {
     "smoothing": ("{prefix}smoothing_any_R.json", "chain_weight3/s{k}_smoothing_any_R.json"),
     "obstacles": ("{prefix}obstacles_any_R.json", "chain_weight3/s{k}_obstacles_any_R.json"),
 }
-CHAIN_NOVEL = {"base": "{prefix}base_novel.json", "redundancy": "{prefix}redundancy_novel.json",
-               "smoothing": "{prefix}smoothing_novel.json", "obstacles": "{prefix}obstacles_novel.json"}
 CHAIN_OBSTACLES = {
     "the paper's obstacle scene, 2% joint noise": ("{prefix}obstacles_obstacle_scene.json", "chain_weight3/s{k}_obstacles_obstacle_scene.json"),
     "any object on R with the cylinders": ("{prefix}obstacles_any_R_with_obstacles.json", "chain_weight3/s{k}_obstacles_any_R_with_obstacles.json"),
@@ -195,7 +194,7 @@ def chain() -> None:
           "| shipped chain | novel objects on R, blind primitives / shipped |")
     print("|---|---|---|---|")
     for st in CHAIN_ROWS:
-        novel = per_seed([load(CHAIN / CHAIN_NOVEL[st].format(prefix=p)) for p in seeds.values()])
+        novel = per_seed([load(CHAIN / f"{p}{st}_novel.json") for p in seeds.values()])
         shipped_novel = per_seed([load(HERE / f"s{k}_{st}.json") for k in seeds])
         print(f"| {st} | {stage_cells(ours[st], ours['base'])} | {stage_cells(theirs[st], theirs['base'])} "
               f"| {novel} ; {shipped_novel} |")
