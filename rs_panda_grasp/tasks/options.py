@@ -29,6 +29,8 @@ from rs_panda_grasp.controllers.joint_velocity import (
 PAPER_Q0: tuple[float, ...] = (0.0, math.pi / 16, 0.0, -math.pi / 2 - math.pi / 3, 0.0, math.pi - 0.2, math.pi / 4)
 #: MuJoCo physics step (s): the paper's 500 Hz. ``deploy_check`` runs 1 ms, the Panda's 1 kHz.
 PAPER_PHYSICS_TIMESTEP = 0.002
+#: Policy steps an episode: 2.4 s at the 250 Hz policy rate (the paper's).
+PAPER_HORIZON = 600
 #: Objects must start at least this far (m) inside the table edge.
 TABLE_EDGE_MARGIN = 0.05
 
@@ -108,7 +110,7 @@ class TaskOptions:
     initial_qpos: Any = PAPER_Q0
     #: As in robosuite, with the paper's defaults (250 Hz policy, 600 steps) and ``hard_reset=False``.
     control_freq: float = 250
-    horizon: int = 600
+    horizon: int = PAPER_HORIZON
     hard_reset: bool = False
     has_renderer: bool = False
     has_offscreen_renderer: bool = False

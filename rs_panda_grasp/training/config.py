@@ -269,7 +269,11 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             check_task(f"{where}.selection.", scored["env"], scored["env_options"])
         if cfg["algo"] == "ppo" and cfg["ppo"]["batch_size"] > Stage(i, cfg, None, None).n_steps() * cfg["n_envs"]:
             fail(f"{where}.ppo.batch_size", "larger than one rollout (n_steps * n_envs)")
-        if cfg["pretrain"]["workers"] > 1 and squash_mode(cfg["policy"]) == "atanh":
+        if cfg["algo"] == "sac":
+            _check_sac_pretrain(where, cfg, fail)
+        elif cfg["pretrain"]["critic_updates"] > 0:
+            fail(f"{where}.pretrain.critic_updates", "SAC stages only (a PPO stage fits its critic by pretrain.value_epochs)")
+        if cfg["algo"] == "ppo" and cfg["pretrain"]["workers"] > 1 and squash_mode(cfg["policy"]) == "atanh":
             fail(f"{where}.pretrain.workers", "more than 1 needs policy.squash env or false (the squashed policy samples through SB3 alone)")
         if cfg["pretrain"]["mean_rounds"] > cfg["pretrain"]["rounds"]:
             fail(f"{where}.pretrain.mean_rounds", f"more than the stage's {cfg['pretrain']['rounds']} rounds")
@@ -300,6 +304,22 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 start_path = Path(start)
         stages.append(Stage(i, cfg, start_stage, start_path))
     return Curriculum(path=path, run=run, stages=stages)
+
+
+def _check_sac_pretrain(where: str, cfg: Mapping[str, Any], fail: Callable[[str, str], None]) -> None:
+    """A SAC stage's pretraining collects in the training process, and its buffer must hold the demonstrations."""
+    from rs_panda_grasp.tasks.options import PAPER_HORIZON  # robosuite's import, only for a SAC stage
+
+    pre = cfg["pretrain"]
+    if pre["rounds"] == 0:
+        return
+    if pre["workers"] > 1:
+        fail(f"{where}.pretrain.workers", "more than 1 is for PPO stages (a SAC stage's actor acts in the training process)")
+    horizon = int(cfg["env_options"].get("horizon", PAPER_HORIZON))
+    demonstrated = pre["rounds"] * pre["episodes_per_round"] * horizon
+    if demonstrated > cfg["sac"]["buffer_size"]:
+        fail(f"{where}.sac.buffer_size", f"{cfg['sac']['buffer_size']:,} cannot hold pretraining's {demonstrated:,} transitions "
+             f"({pre['rounds']} rounds x {pre['episodes_per_round']} episodes x {horizon} steps)")
 
 
 def _sac_backend(stage_config: Mapping[str, Any]) -> str | None:

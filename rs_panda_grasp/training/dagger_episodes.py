@@ -35,12 +35,23 @@ LABEL_CLIP = 0.97
 
 @dataclass
 class Episode:
-    """One episode's visited states, the teacher's (clipped) label in each, discounted returns, success."""
+    """One episode's visited states, the teacher's (clipped) label in each, discounted returns, success;
+    and its transitions as a replay buffer stores them (SAC's pretraining fills one with them): the
+    action taken in each state, the reward, the observation after the last step and whether the task
+    ended the episode (rather than the horizon)."""
 
     obs: np.ndarray
     labels: np.ndarray
     returns: np.ndarray
     success: bool
+    actions: np.ndarray
+    rewards: np.ndarray
+    final_obs: np.ndarray
+    terminated: bool
+
+    def next_obs(self) -> np.ndarray:
+        """The observation after each step."""
+        return np.concatenate([self.obs[1:], self.final_obs[None, :]])
 
 
 @dataclass(frozen=True)
@@ -128,18 +139,20 @@ def collect_episode(env: GraspGymEnv, teacher: Mapping[str, Any], hold_rotation:
     obs, _ = env.reset(seed=seed)
     script = ScriptedGrasp(hold_rotation=hold_rotation, stateless=True, **teacher)
     script.reset(env.env)
-    ep_obs, ep_labels, rewards, success = [], [], [], False
+    ep_obs, ep_labels, actions, rewards, success, terminated = [], [], [], [], False, False
     for _ in range(env.env.horizon):
         expert = script()
         action = expert if act is None else act(obs)
         ep_obs.append(obs.astype(np.float32))
         ep_labels.append(np.clip(expert, -LABEL_CLIP, LABEL_CLIP).astype(np.float32))
+        actions.append(np.asarray(action, dtype=np.float32))
         obs, reward, terminated, truncated, info = env.step(action)
         rewards.append(reward)
         success |= bool(info["success"])
         if terminated or truncated:
             break
-    return Episode(np.stack(ep_obs), np.stack(ep_labels), discounted(rewards, gamma), success)
+    return Episode(np.stack(ep_obs), np.stack(ep_labels), discounted(rewards, gamma), success,
+                   np.stack(actions), np.asarray(rewards, dtype=np.float32), obs.astype(np.float32), bool(terminated))
 
 
 class GaussianActor:

@@ -71,7 +71,7 @@ class PretrainResult:
     env_steps: int
     episodes: int
     rounds: list[dict[str, Any]]
-    value_loss: float
+    value_loss: float | None  # PPO: the critic's regression loss; SAC: the critics' last losses (None: no updates)
     wall_seconds: float
 
     def as_dict(self) -> dict[str, Any]:
@@ -84,7 +84,7 @@ class PretrainResult:
         }
 
 
-def _regress(
+def regress(
     params: list[th.nn.Parameter],
     predict: Callable[[th.Tensor], th.Tensor],
     inputs: np.ndarray,
@@ -122,16 +122,16 @@ def _fit_actor(policy: Any, obs: np.ndarray, labels: np.ndarray, cfg: PretrainSe
     """
     params = list(policy.mlp_extractor.policy_net.parameters()) + list(policy.action_net.parameters())
     targets = np.arctanh(labels) if squash else labels
-    return _regress(params, lambda x: policy.get_distribution(x).distribution.mean, obs, targets, cfg.epochs, cfg, rng)
+    return regress(params, lambda x: policy.get_distribution(x).distribution.mean, obs, targets, cfg.epochs, cfg, rng)
 
 
 def _fit_critic(policy: Any, obs: np.ndarray, returns: np.ndarray, cfg: PretrainSection, rng: np.random.Generator) -> float:
     """Fit the value function to discounted returns (PPO's first advantages then mean something)."""
     params = list(policy.mlp_extractor.value_net.parameters()) + list(policy.value_net.parameters())
-    return _regress(params, lambda x: policy.predict_values(x).squeeze(-1), obs, returns, cfg.value_epochs, cfg, rng)
+    return regress(params, lambda x: policy.predict_values(x).squeeze(-1), obs, returns, cfg.value_epochs, cfg, rng)
 
 
-def _set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
+def set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
     vecnorm.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
     vecnorm.obs_rms.var = obs.var(axis=0).astype(np.float64)
     vecnorm.obs_rms.count = float(len(obs))
@@ -230,7 +230,7 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
             round_returns = [e.returns for e in round_episodes]
             data_obs = np.concatenate(observations)
             if not warm:
-                _set_obs_statistics(vecnorm, data_obs)
+                set_obs_statistics(vecnorm, data_obs)
             normed = vecnorm.normalize_obs(data_obs)
             loss = _fit_actor(policy, normed, np.concatenate(labels), cfg, squash, rng)
             who = "script" if not policy_acts else ("policy (mean)" if by_mean else "policy (sampled)")

@@ -141,7 +141,9 @@ class PretrainSection:
     (round 0 the script acts, later rounds the policy, sampling with exp(log_std)), then fits the
     critic to returns; log_std also becomes PPO's initial exploration noise. A stage with start_from
     and rounds > 0 fine-tunes by DAgger: the warm-started policy acts from round 0, labelled by the
-    teacher on the stage's own task, its observation statistics kept; then PPO."""
+    teacher on the stage's own task, its observation statistics kept; then PPO. A SAC stage clones
+    the same way (its actor's log std fit to log_std), and its replay buffer keeps every transition
+    of the rounds (training/pretrain_sac.py)."""
 
     rounds: int = option(0, C.integer(0), "DAgger rounds (0: no pretraining)")
     episodes_per_round: int = option(100, C.integer(1), "episodes collected per round")
@@ -152,7 +154,10 @@ class PretrainSection:
     mean_rounds: int = option(0, C.integer(0), "the last N rounds the policy acts with its mean (as evaluation "
                               "runs it) instead of sampling, so DAgger labels the states the deterministic policy "
                               "visits, among them those it stalls in, which the sampling noise moves it out of")
-    value_epochs: int = option(20, C.integer(0), "critic regression epochs")
+    value_epochs: int = option(20, C.integer(0), "PPO: critic regression epochs")
+    critic_updates: int = option(0, C.integer(0), "SAC: SAC updates of the critics alone on the replay buffer the "
+                                 "demonstrations filled, the actor and entropy coefficient put back after each, before "
+                                 "SAC trains (training/pretrain_sac.py); PPO stages fit their critic by value_epochs")
     workers: int = option(1, C.integer(1), "processes collecting the episodes. 1: in the training process, one torch "
                           "generator for the whole stage (as every shipped run). 2+: each episode draws its actions "
                           "from a generator seeded by its own seed, so any worker count gives the same dataset "

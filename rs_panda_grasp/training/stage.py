@@ -159,15 +159,16 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             model, vecnorm = models.build_model(stage, venv, ckpt)
             wall_offset = 0.0
             if stage.section("pretrain").rounds > 0:  # from a warm start: DAgger fine-tuning
-                if stage.algo != "ppo":
-                    raise ValueError(f"{stage_dir}: pretrain is implemented for ppo stages only")
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
+                from rs_panda_grasp.training.pretrain_sac import pretrain_sac
 
-                result = pretrain(model, vecnorm, stage, log, warm=ckpt is not None)
+                clone = pretrain if stage.algo == "ppo" else pretrain_sac
+                result = clone(model, vecnorm, stage, log, warm=ckpt is not None)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
-                # step_0 holds the cloned policy: resuming skips pretraining and selection can pick it
-                save_checkpoint(model, vecnorm, step_folder(stage_dir, 0), wall_offset, False)
+                # step_0 holds the cloned policy (and SAC's buffer of demonstrations): resuming skips
+                # pretraining and selection can pick it
+                save_checkpoint(model, vecnorm, step_folder(stage_dir, 0), wall_offset, stage.algo == "sac" and cfg.save_replay_buffer)
             cloned = stage.section("pretrain").rounds > 0
             origin = f"{ckpt.directory}{' after DAgger on it' if cloned else ''}" if ckpt else ("the cloned script" if cloned else "scratch")
             log(f"  starting from {origin}")
