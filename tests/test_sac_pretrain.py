@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -141,3 +142,6 @@ def test_sac_pretraining_refuses_workers_and_a_buffer_too_small_and_ppo_refuses_
     assert load({"algo": "sac", "sac": {"buffer_size": 240000}, "pretrain": {"rounds": 4, "episodes_per_round": 100}})
     with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.critic_updates: SAC stages only"):
         load({"pretrain": {"rounds": 1, "critic_updates": 10}})
+    # the experiment's config (docs/results/sac_demonstrations/) is valid as recorded
+    recorded = load_config(Path(__file__).resolve().parents[1] / "docs/results/sac_demonstrations/config.yaml").stages[0]
+    assert recorded.algo == "sac" and recorded.section("pretrain").critic_updates == 20000

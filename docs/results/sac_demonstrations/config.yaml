@@ -1,9 +1,12 @@
-# SAC from demonstrations on the robust base task: recommended.yaml's base stage (every Table 1 object,
-# anywhere in +-11 cm, 2% joint noise, the same teacher and DAgger rounds) with SAC (SBX backend) in
-# place of PPO. The replay buffer keeps every DAgger transition, and the critics are fit to them with
-# the actor held before SAC trains (training/pretrain_sac.py).
-#   python -m rs_panda_grasp.curriculum configs/sac_recommended.yaml [--seed 1]
-# output: runs/sac_recommended/base/ (results: README "SAC from demonstrations")
+# SAC from demonstrations on the robust base task (an experiment, not a recipe: SAC undid the clone).
+# configs/recommended.yaml's base stage (every Table 1 object, anywhere in +-11 cm, 2% joint noise, the
+# same teacher and DAgger rounds) with SAC (SBX backend) in place of PPO: the replay buffer keeps every
+# DAgger transition, and the critics are fit to them with the actor held before SAC trains
+# (training/pretrain_sac.py).
+#   python -m rs_panda_grasp.curriculum docs/results/sac_demonstrations/config.yaml --runs-dir /tmp/sac_runs
+# Measured (docs/measurements.md "SAC from demonstrations"): the clone (step_0) lifts as PPO's does; SAC's
+# first updates undo it (no training episode lifted in the first 28,800 steps), and so do updates at
+# 1/30 of the learning rate. The run was stopped there.
 # Departures from Table 4's SAC, and why:
 #   pi, qf 256-256   the clone needs PPO's 256-256 actor to hold the teacher (recommended.yaml); the
 #                    critics as wide
@@ -12,7 +15,7 @@
 #   one update per 4 env steps (train_freq 1, gradient_steps 1, 4 envs): 4x Table 4's rate of steps
 #                    per second here (README, Speed); the clone already grasps
 #   ent_coef auto_0.1   the entropy coefficient starts at 0.1, not 1.0: at 1.0 the entropy bonus is of
-#                    the size of the task reward and would pay the actor to leave the clone's narrow noise
+#                    the size of the task reward
 run: sac_recommended
 defaults:
   algo: sac
