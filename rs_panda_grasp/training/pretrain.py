@@ -141,24 +141,32 @@ def set_obs_statistics(vecnorm: VecNormalize, obs: np.ndarray) -> None:
 UNTRAINED_EPISODES = 5
 
 
-def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mode: str, episodes: int, seed: int) -> dict[str, Any]:
-    """Deterministic success of the policy as built, before any cloning (seeds below DAgger's)."""
+def deterministic_success(act: Callable[[np.ndarray], np.ndarray], env: GraspGymEnv, episodes: int, seed: int) -> dict[str, Any]:
+    """Lifts of ``act`` (raw observation -> env action) before any cloning, on seeds below DAgger's."""
     successes = steps = 0
     for i in range(episodes):
         obs, _ = env.reset(seed=SEED_BASE + 100_000 * seed - 1 - i)
         success = False
         for _ in range(env.env.horizon):
-            normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
-            with th.no_grad():
-                mean = policy.get_distribution(th.as_tensor(normed)).distribution.mean.numpy().reshape(-1).astype(np.float64)
-            action = np.tanh(mean) if mode != "none" else np.clip(mean, -1.0, 1.0)
-            obs, _, terminated, truncated, info = env.step(action)
+            obs, _, terminated, truncated, info = env.step(act(obs))
             success |= bool(info["success"])
             steps += 1
             if terminated or truncated:
                 break
         successes += int(success)
     return {"episodes": episodes, "successes": successes, "success_rate": successes / max(episodes, 1), "env_steps": steps}
+
+
+def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mode: str, episodes: int, seed: int) -> dict[str, Any]:
+    """The PPO policy's deterministic success as built (its mean, squashed as the env gets it)."""
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        normed = vecnorm.normalize_obs(obs[None, :].astype(np.float32))
+        with th.no_grad():
+            mean = policy.get_distribution(th.as_tensor(normed)).distribution.mean.numpy().reshape(-1).astype(np.float64)
+        return np.tanh(mean) if mode != "none" else np.clip(mean, -1.0, 1.0)
+
+    return deterministic_success(act, env, episodes, seed)
 
 
 def pretrain(

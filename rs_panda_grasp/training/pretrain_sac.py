@@ -39,7 +39,14 @@ from rs_panda_grasp.scripted import nominal_hand_rotation
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.dagger_episodes import Episode, Normalizer, collect_episode
-from rs_panda_grasp.training.pretrain import SEED_BASE, UNTRAINED_EPISODES, PretrainResult, regress, set_obs_statistics
+from rs_panda_grasp.training.pretrain import (
+    SEED_BASE,
+    UNTRAINED_EPISODES,
+    PretrainResult,
+    deterministic_success,
+    regress,
+    set_obs_statistics,
+)
 from rs_panda_grasp.training.sac_sbx import is_sbx_model
 from rs_panda_grasp.training.sections import PretrainSection
 
@@ -160,23 +167,6 @@ def warm_critics(model: Any, updates: int) -> float | None:
     return float(np.mean(window)) if window else None
 
 
-def _deterministic_success(model: Any, normalize: Callable[[np.ndarray], np.ndarray], env: GraspGymEnv, episodes: int, seed: int) -> dict[str, Any]:
-    """The policy's deterministic lifts before cloning (seeds below DAgger's), as training/pretrain.py measures PPO's."""
-    successes = steps = 0
-    for i in range(episodes):
-        obs, _ = env.reset(seed=SEED_BASE + 100_000 * seed - 1 - i)
-        success = False
-        for _ in range(env.env.horizon):
-            action, _ = model.predict(normalize(obs[None, :].astype(np.float32)), deterministic=True)
-            obs, _, terminated, truncated, info = env.step(action.reshape(-1))
-            success |= bool(info["success"])
-            steps += 1
-            if terminated or truncated:
-                break
-        successes += int(success)
-    return {"episodes": episodes, "successes": successes, "success_rate": successes / max(episodes, 1), "env_steps": steps}
-
-
 def pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], None] = print, warm: bool = False) -> PretrainResult:
     """Clone the scripted grasp into a SAC ``model``'s actor, fill its replay buffer, fit its critics.
 
@@ -199,7 +189,12 @@ def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], N
     episodes: list[Episode] = []
     rounds: list[dict[str, Any]] = []
     try:
-        before = _deterministic_success(model, Normalizer.of(vecnorm), env, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
+        normalize_before = Normalizer.of(vecnorm)
+
+        def act_before(obs: np.ndarray) -> np.ndarray:
+            return model.predict(normalize_before(obs[None, :].astype(np.float32)), deterministic=True)[0].reshape(-1)
+
+        before = deterministic_success(act_before, env, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
         env_steps = before["env_steps"]
         who_before = "warm-started policy" if warm else "untrained policy"
         rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
