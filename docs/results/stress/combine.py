@@ -1,12 +1,18 @@
-"""The README's stress table from the three stress runs beside this file (python docs/results/stress/combine.py)."""
+"""The README's stress tables from the stress runs beside this file.
+
+python docs/results/stress/combine.py                      the recommended chain (three columns)
+python docs/results/stress/combine.py DIR [DIR ...]        those runs' columns (e.g. s0_obstacles bp_s0_obstacles bp_s1_obstacles)
+"""
 import json, os, sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
 from rs_panda_grasp.stress import CONDITIONS
-import os
 HERE = os.path.dirname(os.path.abspath(__file__))
-dirs = {k: os.path.join(HERE, k) for k in ("s0_smoothing", "s0_obstacles", "s1_obstacles")}
-print("| condition | perturbation | seed 0 smoothing stage | seed 0 obstacle stage | seed 1 obstacle stage |")
-print("|---|---|---|---|---|")
+LABELS = {"s0_smoothing": "seed 0 smoothing stage", "s0_obstacles": "seed 0 obstacle stage", "s1_obstacles": "seed 1 obstacle stage",
+          "bp_s0_obstacles": "blind-primitives seed 0 obstacle stage", "bp_s1_obstacles": "blind-primitives seed 1 obstacle stage"}
+names = sys.argv[1:] or ["s0_smoothing", "s0_obstacles", "s1_obstacles"]
+dirs = {LABELS.get(k, k): os.path.join(HERE, k) for k in names}
+print("| condition | perturbation | " + " | ".join(dirs) + " |")
+print("|---|---|" + "---|" * len(dirs))
 for name in CONDITIONS:
     cells = []
     spec = ", ".join(f"`{k}={v}`" for k, v in CONDITIONS[name].items()) or "-"
@@ -16,7 +22,5 @@ for name in CONDITIONS:
         except FileNotFoundError:
             cells.append("-"); continue
         lo, hi = r["success_rate_ci95"]
-        f = r["failures"]
-        fail = ", ".join(f"{k.split('_')[0] if k!='grasped_not_lifted' else 'not lifted'} {v}" for k, v in f.items() if v)
         cells.append(f"{r['successes']}/200 ({100*lo:.0f}-{100*hi:.0f}%)")
     print(f"| {name} | {spec} | " + " | ".join(cells) + " |")
