@@ -53,6 +53,12 @@ class Episode:
         """The observation after each step."""
         return np.concatenate([self.obs[1:], self.final_obs[None, :]])
 
+    def dones(self) -> np.ndarray:
+        """Per step, 1.0 where the task ended the episode (its last step, if terminated), else 0.0."""
+        out = np.zeros(len(self.obs), dtype=np.float32)
+        out[-1] = float(self.terminated)
+        return out
+
 
 @dataclass(frozen=True)
 class Normalizer:

@@ -143,7 +143,7 @@ def fill_replay_buffer(model: Any, episodes: list[Episode]) -> int:
     next_obs = np.concatenate([e.next_obs() for e in episodes])
     actions = np.concatenate([e.actions for e in episodes])
     rewards = np.concatenate([e.rewards for e in episodes])
-    dones = np.concatenate([np.eye(1, len(e.obs), len(e.obs) - 1).reshape(-1) * e.terminated for e in episodes])
+    dones = np.concatenate([e.dones() for e in episodes])
     stored = len(obs) // n_envs * n_envs
     for start in range(0, stored, n_envs):
         rows = slice(start, start + n_envs)
