@@ -297,6 +297,17 @@ def per_object(episodes: list[dict]) -> dict[str, dict[str, Any]]:
     return table
 
 
+def episode_task(policy: Any, env_name: str | None, env_options: dict | None) -> tuple[str, dict[str, Any]]:
+    """The task and options the episodes run: the policy's own without ``env_name`` (its training warm
+    start left out), ``env_options`` over them, and ``scripted_start`` recorded (the warm start they ran)."""
+    from rs_panda_grasp.gym_env import split_options
+
+    options = split_options(getattr(policy, "env_options", {}))[0] if env_name is None else {}
+    options.update(env_options or {})
+    options["scripted_start"] = split_options(options)[1].probability
+    return env_name or getattr(policy, "env_name", None) or "PandaGraspCube", options
+
+
 def evaluate(
     policy_spec: str,
     env_name: str | None = None,
@@ -312,7 +323,7 @@ def evaluate(
     ``perturbations``: :class:`~rs_panda_grasp.perturbations.Perturbations` by name (latency, sensing
     errors, object mass, grasp friction); checked here, before any worker starts.
     """
-    from rs_panda_grasp.gym_env import split_options, task_class
+    from rs_panda_grasp.gym_env import task_class
     from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import load
 
@@ -320,11 +331,7 @@ def evaluate(
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     perturb = Perturbations.parse(perturbations)
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
-    # the policy's task options; a training warm start is not carried over (only an explicit one runs)
-    options = split_options(getattr(probe, "env_options", {}))[0] if env_name is None else {}
-    options.update(env_options or {})
-    options["scripted_start"] = split_options(options)[1].probability  # reported: the warm start the episodes ran with
-    env_name = env_name or getattr(probe, "env_name", None) or "PandaGraspCube"
+    env_name, options = episode_task(probe, env_name, env_options)
     task_class(env_name)  # an unknown env fails here, before any worker starts
     workers = max(1, min(workers or min(2, os.cpu_count() or 1), episodes))
     seeds = [seed + i for i in range(episodes)]

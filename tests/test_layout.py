@@ -10,7 +10,7 @@ import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parent.parent / "rs_panda_grasp"
-CLIS = ("curriculum", "evaluate", "stress", "video", "report", "bench", "bench_train", "demo", "sweep", "export", "deploy_check")
+CLIS = ("curriculum", "evaluate", "stress", "video", "report", "bench", "bench_train", "demo", "sweep", "export", "deploy_check", "envelope")
 #: What the task layer may import: itself, the reward terms and the controller.
 TASK_LAYER = ("rs_panda_grasp.tasks", "rs_panda_grasp.rewards", "rs_panda_grasp.controllers")
 MAX_LINES = 400
