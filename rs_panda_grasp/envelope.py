@@ -6,15 +6,17 @@
 
 KEY is a task option (``joint_noise``, ``object_xy_range``, ``object_offset``...) or a perturbation
 (``action_delay``, ``grasp_friction_scale``..., :mod:`rs_panda_grasp.perturbations`); each VALUE is
-parsed as YAML (``0.04``, ``[0.12,0.12]``). Every point runs :func:`rs_panda_grasp.evaluate.evaluate`
-on the same episode seeds with the ``--env-option`` settings and the axis key set to that value, so
-two points differ by the axis alone, and two policies are compared on the same episodes. The paper's
-Table 2 is two points of such axes (2% joint noise, +-8 cm); the envelope says where success falls.
+parsed as YAML (``0.04``, ``[0.12,0.12]``), listed from the nominal cell outward (``joint_noise 0.02
+0.04 0.06``, ``grasp_friction_scale 1.0 0.5 0.1``). Every point runs
+:func:`rs_panda_grasp.evaluate.evaluate` on the same episode seeds with the ``--env-option`` settings
+and the axis key set to that value, so two points differ by the axis alone, and two policies are
+compared on the same episodes. The paper's Table 2 is two points of such axes (2% joint noise, +-8 cm);
+the envelope says where success falls.
 
-Printed: a markdown table (one row per value, one column per policy: successes, the 95% Wilson interval
-over distinct episodes, their count where episodes repeat),
-each policy's training value of the key where its stage recorded one, and the largest value up to
-which the policy holds ``--threshold`` (every value up to it at or above it). With ``--out`` each
+Printed: a markdown table (one row per value, one column per policy: successes, the 95% Wilson
+interval over distinct episodes, their count where episodes repeat), each policy's training value of
+the key where its stage recorded one, and the last value up to which the policy holds
+``--threshold`` (every value before it, in the order given, at or above it too). With ``--out`` each
 point's evaluation JSON goes to ``DIR/<policy>/<key>=<value>.json``, plus ``envelope.md`` and
 ``envelope.png``. A rerun with the same ``--out`` reuses the points already there (an interrupted
 sweep goes on where it stopped) and refuses, before anything runs, a point file written with other
@@ -95,10 +97,11 @@ def reusable(path: Path, expected: dict[str, Any]) -> dict | None:
 
 
 def held_up_to(results: dict[str, dict], values: list[Any], threshold: float) -> Any | None:
-    """The largest value (ordered by :func:`axis_position`) up to which every value's success rate is at
-    least ``threshold``; ``None`` if the smallest already falls short."""
+    """The last value, in the order given (from the nominal cell outward: larger noise, a wider range,
+    less friction), up to which every value's success rate is at least ``threshold``; ``None`` if the
+    first already falls short."""
     held = None
-    for value in sorted(values, key=axis_position):
+    for value in values:
         result = results[value_label(value)]
         if result["distinct_successes"] < threshold * result["distinct_episodes"]:
             break
@@ -107,11 +110,11 @@ def held_up_to(results: dict[str, dict], values: list[Any], threshold: float) ->
 
 
 def table(key: str, values: list[Any], results: dict[str, dict[str, dict]]) -> str:
-    """Markdown: one row per value, one column per policy (successes/episodes, the 95% interval over
+    """Markdown: one row per value (in the order given), one column per policy (successes/episodes, the 95% interval over
     distinct episodes and, where episodes repeat, how many are distinct)."""
     policies = list(results)
     lines = [f"| {key} | " + " | ".join(f"`{p}`" for p in policies) + " |", "|---|" + "---|" * len(policies)]
-    for value in sorted(values, key=axis_position):
+    for value in values:
         cells = []
         for policy in policies:
             r = results[policy][value_label(value)]

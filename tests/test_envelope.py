@@ -87,12 +87,15 @@ def _result(successes: int, episodes: int, distinct: int | None = None) -> dict:
             "distinct_successes": min(successes, distinct), "success_rate_ci95": [0.0, 1.0]}
 
 
-def test_held_up_to_is_the_last_value_of_an_unbroken_run_in_axis_order():
-    values = [[0.12, 0.12], [0.04, 0.04], [0.08, 0.02]]  # ordered by their largest half-width: 0.04, 0.08, 0.12
+def test_held_up_to_is_the_last_value_of_an_unbroken_run_in_the_order_given():
+    values = [[0.04, 0.04], [0.08, 0.02], [0.12, 0.12]]
     results = {"[0.04,0.04]": _result(100, 100), "[0.08,0.02]": _result(95, 100), "[0.12,0.12]": _result(94, 100)}
     assert E.held_up_to(results, values, 0.95) == [0.08, 0.02]
     assert E.held_up_to(results, values, 0.9) == [0.12, 0.12]
-    results["[0.04,0.04]"] = _result(10, 100)  # a fall at the smallest value ends the run even if larger ones hold
+    # outward may run downwards (less friction): the order given, not the numbers, says which way
+    friction = {"1.0": _result(100, 100), "0.5": _result(96, 100), "0.1": _result(70, 100)}
+    assert E.held_up_to(friction, [1.0, 0.5, 0.1], 0.95) == 0.5
+    results["[0.04,0.04]"] = _result(10, 100)  # a fall at the first value ends the run even if later ones hold
     assert E.held_up_to(results, values, 0.95) is None
     # one distinct episode succeeding is one trial, counted as such (it holds), not as 100
     assert E.held_up_to({"0": _result(100, 100, distinct=1)}, [0], 0.95) == 0
