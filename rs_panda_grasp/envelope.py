@@ -125,7 +125,8 @@ def table(key: str, values: list[Any], results: dict[str, dict[str, dict]]) -> s
     return "\n".join(lines)
 
 
-def plot(key: str, values: list[Any], results: dict[str, dict[str, dict]], trained: dict[str, Any], path: Path) -> None:
+def plot(key: str, values: list[Any], results: dict[str, dict[str, dict]], trained: dict[str, Any], path: Path,
+         title: str = "") -> None:
     """Success against the axis, one line and 95% band per policy, a dotted line at each training value."""
     import matplotlib
 
@@ -134,7 +135,8 @@ def plot(key: str, values: list[Any], results: dict[str, dict[str, dict]], train
 
     ordered = sorted(values, key=axis_position)
     xs = [axis_position(v) for v in ordered]
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    many = len(results) > 4  # the legend goes beside the axes, not over the lines
+    fig, ax = plt.subplots(figsize=(10, 4.2) if many else (6, 3.8))
     for policy, points in results.items():
         rows = [points[value_label(v)] for v in ordered]
         rates = [r["successes"] / r["episodes"] for r in rows]
@@ -147,8 +149,8 @@ def plot(key: str, values: list[Any], results: dict[str, dict[str, dict]], train
     ax.set_ylabel("success (95% interval)")
     ax.set_ylim(0, 1.02)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left")
-    ax.set_title("dotted: the value the policy trained with", fontsize=8)
+    ax.legend(fontsize=7, **({"loc": "center left", "bbox_to_anchor": (1.02, 0.5)} if many else {"loc": "lower left"}))
+    ax.set_title((title + "\n" if title else "") + "dotted: the value the policy trained with", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -259,15 +261,16 @@ def main(argv: list[str] | None = None) -> int:
     first = next(iter(next(iter(results.values())).values()))
     fixed = " ".join(f"{k}={value_label(v)}" for k, v in first["env_options"].items() if k not in ("reward", key))
     perturbed = " ".join(f"{k}={value_label(v)}" for k, v in perturbations.items())
-    text = (f"{first['env']} {fixed}{' perturbed ' + perturbed if perturbed else ''}; {key} varied; {args.episodes} "
-            f"episodes per cell, seeds {args.seed}-{args.seed + args.episodes - 1}, the same in every cell\n\n"
+    cell = f"{first['env']} {fixed}{' perturbed ' + perturbed if perturbed else ''}"
+    text = (f"{cell}; {key} varied; {args.episodes} episodes per cell, seeds {args.seed}-"
+            f"{args.seed + args.episodes - 1}, the same in every cell\n\n"
             f"{table(key, values, results)}\n\n{summary(key, values, results, trained, args.threshold)}\n")
     print("\n" + text)
     if args.out is not None:
         from rs_panda_grasp.files import atomic_write_text
 
         atomic_write_text(args.out / "envelope.md", text)
-        plot(key, values, results, trained, args.out / "envelope.png")
+        plot(key, values, results, trained, args.out / "envelope.png", f"{cell}; {args.episodes} episodes a point")
     return 0
 
 
