@@ -30,6 +30,7 @@ import argparse
 import json
 import re
 import sys
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -150,7 +151,8 @@ def plot(key: str, values: list[Any], results: dict[str, dict[str, dict]], train
     ax.set_ylim(0, 1.02)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, **({"loc": "center left", "bbox_to_anchor": (1.02, 0.5)} if many else {"loc": "lower left"}))
-    ax.set_title((title + "\n" if title else "") + "dotted: the value the policy trained with", fontsize=8)
+    wrapped = textwrap.fill(title, 95 if many else 70)
+    ax.set_title((wrapped + "\n" if title else "") + "dotted: the value the policy trained with", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -259,7 +261,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return USAGE_EXIT
     first = next(iter(next(iter(results.values())).values()))
-    fixed = " ".join(f"{k}={value_label(v)}" for k, v in first["env_options"].items() if k not in ("reward", key))
+    fixed = " ".join(f"{k}={value_label(v)}" for k, v in first["env_options"].items()
+                     if k not in ("reward", key) and not (k == "scripted_start" and not v))  # no warm start: the rule
     perturbed = " ".join(f"{k}={value_label(v)}" for k, v in perturbations.items())
     cell = f"{first['env']} {fixed}{' perturbed ' + perturbed if perturbed else ''}"
     text = (f"{cell}; {key} varied; {args.episodes} episodes per cell, seeds {args.seed}-"
