@@ -168,9 +168,9 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
     task, its perturbations parse, and a point file already in ``out`` ran with the same settings."""
     from rs_panda_grasp.evaluate import episode_task
     from rs_panda_grasp.files import atomic_write_json
-    from rs_panda_grasp.gym_env import GraspGymEnv, split_options
     from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import load
+    from rs_panda_grasp.training.config import check_env_options
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
@@ -192,14 +192,16 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
         for value in values:
             options, perturb = point_settings(env_options, perturbations, key, value)
             task, resolved = episode_task(probe, env, options)
+            problem = None
             try:
                 perturb = Perturbations.parse(perturb).as_dict()
-                if _as_json([task, resolved]) not in built:
-                    GraspGymEnv(task=task, **split_options(resolved)[0]).close()
-                    built.add(_as_json([task, resolved]))
             except (TypeError, ValueError) as error:
-                first = str(error).splitlines()[0] if str(error) else type(error).__name__
-                raise ValueError(f"--axis {key} {value_label(value)} for {policy}: {first}") from None
+                problem = str(error)
+            if problem is None and _as_json([task, resolved]) not in built:
+                problem = check_env_options(task, resolved)
+                built.add(_as_json([task, resolved]))
+            if problem is not None:
+                raise ValueError(f"--axis {key} {value_label(value)} for {policy}: {problem}")
             path = point_path(out, policy, key, value) if out is not None else None
             expected = {"checkpoint": policy, "env": task, "env_options": resolved, "perturbations": perturb,
                         "seed": seed, "episodes": episodes}

@@ -164,8 +164,9 @@ def _check_keys(where: str, mapping: Mapping[str, Any], schema: Mapping[str, Any
             _check_keys(f"{where}{key}.", value, NESTED_SCHEMAS[key], fail)
 
 
-def _check_env_options(env: str, options: Mapping[str, Any]) -> str | None:
-    """Build the env once (and close it): the constructor rejects unknown or bad options."""
+def check_env_options(env: str, options: Mapping[str, Any]) -> str | None:
+    """Build the env once (and close it): the constructor rejects unknown or bad options. Returns the
+    first line of its complaint, or ``None`` if the options are good."""
     from rs_panda_grasp.gym_env import GraspGymEnv
 
     try:
@@ -239,7 +240,7 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             fail(f"{prefix}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}")
         key = repr((env, sorted(options.items(), key=lambda kv: kv[0])))
         if key not in checked_envs:
-            problem = _check_env_options(env, options)
+            problem = check_env_options(env, options)
             if problem:
                 fail(f"{prefix}env_options", problem)
             checked_envs.add(key)
