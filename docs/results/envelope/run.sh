@@ -11,6 +11,10 @@ $py runs/recommended/base runs/recommended/seed_1/base runs/recommended_wide_sta
   runs/recommended_wide_starts/blind_primitives runs/recommended_wide_starts/seed_1/blind_primitives \
   teacher:limit_push=2.0,descend_funnel=4.0 --env PandaGraspAnyObject --env-option "object_xy_range=[0.08,0.08]" \
   --axis joint_noise 0.02 0.04 0.06 0.08 --episodes 200 --out docs/results/envelope/joint_noise
+# the chain's last stage along the start noise (its 0.02 points are stress's none.json runs: the same evaluation)
+$py runs/recommended/obstacles runs/recommended/seed_1/obstacles --env PandaGraspAnyObject \
+  --env-option "object_xy_range=[0.08,0.08]" --axis joint_noise 0.02 0.04 0.06 0.08 --episodes 200 \
+  --out docs/results/envelope/joint_noise_chain
 # the object's position, 2% start noise (the [0.08,0.08] points are the joint_noise=0.02 ones: the same evaluation)
 $py runs/recommended/base runs/recommended/seed_1/base teacher:limit_push=2.0,descend_funnel=4.0 --env PandaGraspAnyObject \
   --env-option joint_noise=0.02 --axis object_xy_range "[0.08,0.08]" "[0.12,0.12]" "[0.16,0.16]" --episodes 200 \
