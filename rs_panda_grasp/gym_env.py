@@ -7,10 +7,14 @@ observable machinery, which the robosuite-facing ``env.step`` still serves.
 Episodes are truncated at the horizon (600 steps). Success does not terminate by default
 (``terminate_on_success=False``), as in the paper's fixed-length episodes.
 
-The front end adds one training device to the task, the scripted warm start (options
-``scripted_start`` and ``scripted_start_steps``, :class:`ScriptedWarmStart`): the task itself knows
-nothing of it, so a task built by :func:`make_task` (evaluation, video) always starts at its own
-initial state.
+The front end adds two training devices to the task, which itself knows nothing of them: the
+scripted warm start (options ``scripted_start`` and ``scripted_start_steps``,
+:class:`ScriptedWarmStart`) and sensing errors on the observation (option ``observation_errors``,
+e.g. ``{object_position_bias: 0.01}``: a camera's calibration offset drawn per episode, the
+perturbations of :mod:`rs_panda_grasp.perturbations` that change only what the policy reads; the
+reward, success and the DAgger teacher read the true state). A task built by :func:`make_task`
+(evaluation, video) starts at its own initial state and is observed without errors; evaluation
+adds them with ``--perturb``.
 """
 
 from __future__ import annotations
@@ -23,13 +27,17 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from rs_panda_grasp.perturbations import STREAM, ObservationErrors, Perturbations
 from rs_panda_grasp.rollout import reset_episode
 from rs_panda_grasp.tasks import registered_tasks
 from rs_panda_grasp.tasks.base import ACTION_DIM, STATE_DIM, PandaGraspEnv
 
 NAMESPACE = "rs_panda_grasp"
-#: Options of the front end, not of the task: the scripted warm start.
+#: Options of the front end, not of the task: the scripted warm start ...
 WARM_START_OPTIONS = ("scripted_start", "scripted_start_steps")
+#: ... and the sensing errors training adds to the observation.
+OBSERVATION_ERRORS_OPTION = "observation_errors"
+FRONT_END_OPTIONS = (*WARM_START_OPTIONS, OBSERVATION_ERRORS_OPTION)
 
 
 @dataclass
@@ -71,10 +79,15 @@ class ScriptedWarmStart:
 
 
 def split_options(options: Mapping[str, Any]) -> tuple[dict[str, Any], ScriptedWarmStart]:
-    """Env options as (the task's options, the front end's warm start)."""
-    task_options = {k: v for k, v in options.items() if k not in WARM_START_OPTIONS}
+    """Env options as (the task's options, the front end's warm start); training's observation errors are dropped."""
+    task_options = {k: v for k, v in options.items() if k not in FRONT_END_OPTIONS}
     warm = ScriptedWarmStart(options.get("scripted_start", 0.0), options.get("scripted_start_steps", (0, 400)))
     return task_options, warm
+
+
+def without_warm_start(options: Mapping[str, Any]) -> dict[str, Any]:
+    """Env options for episodes from the task's own starts that still train on its observation errors (DAgger)."""
+    return {k: v for k, v in options.items() if k not in WARM_START_OPTIONS}
 
 
 def task_class(task: str) -> type[PandaGraspEnv]:
@@ -111,6 +124,8 @@ class GraspGymEnv(gym.Env):
         if render_mode is not None:
             options.setdefault("has_offscreen_renderer", True)
         options.setdefault("robots", "Panda")
+        self.observation_errors = Perturbations.parse_observation_errors(options.get(OBSERVATION_ERRORS_OPTION))
+        self._episode_errors: ObservationErrors | None = None  # drawn from the first seeded reset on
         task_options, self.warm_start = split_options(options)
         self.task_name = task
         self.env: PandaGraspEnv = cls(**task_options)
@@ -127,10 +142,19 @@ class GraspGymEnv(gym.Env):
         super().reset(seed=seed)
         reset_episode(self.env, seed)  # the task's own generator, reseeded as the rollout loop does
         self.scripted_start_taken = self.warm_start(self.env)
-        return self.env.state_vector().copy(), {"phase": "reach", "success": False}
+        obs = self.env.state_vector().copy()
+        if self.observation_errors.changes_observation:
+            if seed is not None or self._episode_errors is None:  # the episode's own stream, as evaluation's --perturb draws
+                self._episode_errors = ObservationErrors(self.observation_errors, np.random.default_rng([STREAM, 0 if seed is None else seed]))
+            self._episode_errors.start_episode()
+            obs = self._episode_errors.observe(obs)
+        return obs, {"phase": "reach", "success": False}
 
     def step(self, action):
-        return self.env.step_vector(action)
+        if self._episode_errors is None:
+            return self.env.step_vector(action)
+        obs, reward, terminated, truncated, info = self.env.step_vector(action)
+        return self._episode_errors.observe(obs), reward, terminated, truncated, info
 
     @property
     def scripted_start(self) -> float:

@@ -42,6 +42,10 @@ HOLD_ACTION = np.zeros(ACTION_DIM)
 HOLD_ACTION[GRIPPER] = -1.0
 
 
+#: The perturbations that change only what the policy reads (training can add them: ``observation_errors``).
+OBSERVATION_ERRORS = ("object_position_noise", "object_position_bias", "joint_velocity_noise")
+
+
 @dataclass(frozen=True)
 class Perturbations:
     """Evaluation-time departures from the training cell; the defaults change nothing."""
@@ -93,9 +97,18 @@ class Perturbations:
         """Only what departs from the defaults (an empty dict: the training cell)."""
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if getattr(self, f.name) != f.default}
 
+    @classmethod
+    def parse_observation_errors(cls, options: Mapping[str, Any] | None, where: str = "observation_errors") -> Perturbations:
+        """Only the sensing errors (``OBSERVATION_ERRORS``), checked as :meth:`parse` checks them."""
+        extra = sorted(set(options or {}) - set(OBSERVATION_ERRORS))
+        if extra:
+            raise ValueError(f"{where} takes only the sensing errors {', '.join(OBSERVATION_ERRORS)}, not {', '.join(extra)} "
+                             "(a training cell's friction and mass are the task options grasp_friction_range, object_mass_range)")
+        return cls.parse(options)
+
     @property
     def changes_observation(self) -> bool:
-        return bool(self.object_position_noise or self.object_position_bias or self.joint_velocity_noise)
+        return any(getattr(self, name) for name in OBSERVATION_ERRORS)
 
     @property
     def changes_dynamics(self) -> bool:
@@ -128,19 +141,22 @@ class Perturbations:
             task.grasp_friction.scale_nominal(self.grasp_friction_scale)
 
 
-class PerturbedPolicy:
-    """``policy`` behind the cell's latency and sensing errors (one episode's draws from ``rng``)."""
+class ObservationErrors:
+    """One episode's sensing errors on the state a policy reads (the observation perturbations only).
 
-    def __init__(self, policy: Policy, perturbations: Perturbations, rng: np.random.Generator) -> None:
-        self.policy = policy
+    Shared by :class:`PerturbedPolicy` (evaluation: between the robot and the policy) and the gymnasium
+    front end's ``observation_errors`` option (training on them). Draws come from ``rng`` in a fixed
+    order: the episode's calibration offset at :meth:`start_episode`, then per step the object
+    position's jitter and the joint velocities' noise.
+    """
+
+    def __init__(self, perturbations: Perturbations, rng: np.random.Generator) -> None:
         self.perturbations = perturbations
         self.rng = rng
-        self.name = getattr(policy, "name", type(policy).__name__)
+        self.bias = np.zeros(3)
 
-    def reset(self, env: PandaGraspEnv) -> None:
+    def start_episode(self) -> None:
         p = self.perturbations
-        self.policy.reset(env)
-        self.pending: deque[np.ndarray] = deque([HOLD_ACTION.copy() for _ in range(p.action_delay)])
         self.bias = np.zeros(3)
         if p.object_position_bias:
             self.bias[:2] = self.rng.uniform(-p.object_position_bias, p.object_position_bias, size=2)
@@ -159,6 +175,25 @@ class PerturbedPolicy:
         if p.joint_velocity_noise:
             seen[_JOINT_VEL] += self.rng.normal(0.0, p.joint_velocity_noise, size=_JOINT_VEL.stop - _JOINT_VEL.start)
         return seen.astype(np.asarray(obs).dtype, copy=False)
+
+
+class PerturbedPolicy:
+    """``policy`` behind the cell's latency and sensing errors (one episode's draws from ``rng``)."""
+
+    def __init__(self, policy: Policy, perturbations: Perturbations, rng: np.random.Generator) -> None:
+        self.policy = policy
+        self.perturbations = perturbations
+        self.errors = ObservationErrors(perturbations, rng)
+        self.name = getattr(policy, "name", type(policy).__name__)
+
+    def reset(self, env: PandaGraspEnv) -> None:
+        self.policy.reset(env)
+        self.pending: deque[np.ndarray] = deque([HOLD_ACTION.copy() for _ in range(self.perturbations.action_delay)])
+        self.errors.start_episode()
+
+    def observe(self, obs: np.ndarray) -> np.ndarray:
+        """The observation the policy sees: the true one with this episode's errors."""
+        return self.errors.observe(obs)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         action = np.asarray(self.policy(self.observe(obs)), dtype=np.float64)

@@ -46,7 +46,7 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize
 
-from rs_panda_grasp.gym_env import GraspGymEnv, split_options
+from rs_panda_grasp.gym_env import GraspGymEnv, without_warm_start
 from rs_panda_grasp.scripted import nominal_hand_rotation
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training.dagger_episodes import (
@@ -196,7 +196,7 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
     seed = settings.seed
     rng = np.random.default_rng(seed)
     th.manual_seed(seed)
-    options, _ = split_options(settings.env_options)  # the task's own starts: no warm start
+    options = without_warm_start(settings.env_options)  # the task's own starts, its observation errors
     env = GraspGymEnv(task=settings.env, **options)
     t0 = time.perf_counter()
     observations: list[np.ndarray] = []

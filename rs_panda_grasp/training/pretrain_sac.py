@@ -34,7 +34,7 @@ import numpy as np
 import torch as th
 from stable_baselines3.common.logger import Logger
 
-from rs_panda_grasp.gym_env import GraspGymEnv, split_options
+from rs_panda_grasp.gym_env import GraspGymEnv, without_warm_start
 from rs_panda_grasp.scripted import nominal_hand_rotation
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training.config import Stage
@@ -183,7 +183,7 @@ def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], N
     rng = np.random.default_rng(seed)
     th.manual_seed(seed)
     actor = actor_of(model)
-    options, _ = split_options(stage.settings.env_options)  # the task's own starts: no warm start
+    options = without_warm_start(stage.settings.env_options)  # the task's own starts, its observation errors
     env = GraspGymEnv(task=stage.settings.env, **options)
     t0 = time.perf_counter()
     episodes: list[Episode] = []
