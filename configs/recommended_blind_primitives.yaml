@@ -2,7 +2,7 @@
 # (configs/recommended_no_object_orientation.yaml) on the Table 1 objects plus the three primitive shapes
 # (configs/recommended_primitives.yaml), with the 6 cm cube drawn twice as often as each other object.
 #   python -m rs_panda_grasp.curriculum configs/recommended_blind_primitives.yaml [--seed 1]
-# output: runs/recommended_blind_primitives/{base,redundancy,smoothing,obstacles}/ (results: README "Objects the policy
+# output: runs/recommended_blind_primitives/{base,redundancy,smoothing,obstacles}/ (results: docs/generalisation.md "Objects the policy
 # never met")
 # Why each part, measured on 200 episodes on R (seeds 424242+, README):
 #   blind        the state's object quaternion reads upright: the held-out screwdriver 200 / 200 (seeds 0 / 1) against

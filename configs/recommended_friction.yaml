@@ -9,7 +9,7 @@
 # 58/60 there (evaluate "teacher:..." --perturb grasp_friction_scale=0.1, 60 episodes): the loss is the
 # policy's, which never met a slippery grasp. A real cell's pads and objects are not the model's.
 # Measured, any object on R, 200 episodes (seeds 424242-424441), seeds 0 / 1, at the model's friction, 0.3x
-# and 0.1x (docs/results/friction/, README "Training for the friction"): shipped 196 / 195, 185 / 180,
+# and 0.1x (docs/results/friction/, docs/real_cell.md "Training for the friction"): shipped 196 / 195, 185 / 180,
 # 153 / 135; this config 196 / 192, see the README for the rest; the same without the funnel ceiling
 # (docs/results/friction/first/) 177 / 190, 181 / 190, 168 / 158: it lost the 6 cm cube at the model's
 # friction (seed 0 43/60), tipped over by the descent, which the ceiling keeps off its edge.

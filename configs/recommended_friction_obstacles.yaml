@@ -5,7 +5,7 @@
 #   python -m rs_panda_grasp.curriculum configs/recommended_friction_obstacles.yaml   (needs
 #   runs/recommended_friction/smoothing, smoothing_seed1; output, shipped: runs/recommended_friction_obstacles/)
 # Why: the chain's shipped obstacle stages lift 155 / 157 of 200 on R at a tenth of the grasp friction.
-# Measured, 200 episodes (seeds 424242-424441), seeds 0 / 1 (docs/results/friction_obstacles/, README
+# Measured, 200 episodes (seeds 424242-424441), seeds 0 / 1 (docs/results/friction_obstacles/, docs/real_cell.md
 # "Training for the friction"): the paper's scene 200 / 199 with no collision; any object on R 200 / 198;
 # R with the cylinders 200 / 198, collisions in 9 / 3 episodes (shipped 3 / 6); R at a tenth of the
 # friction 167 / 173 (shipped 155 / 157).

@@ -4,7 +4,7 @@
 # base trains on all four, so its Table 1 rows are objects it was trained on. These runs measure the
 # generalisation to an object outside the training set, on the same budget and recipe.
 #   python -m rs_panda_grasp.curriculum configs/recommended_leave_one_out.yaml
-# output: runs/recommended_leave_one_out/<stage>/ (results: README "Objects the policy never met")
+# output: runs/recommended_leave_one_out/<stage>/ (results: docs/generalisation.md "Objects the policy never met")
 # Everything is the recommended base's: DAgger 8 rounds of 100 episodes (4 acting by the mean, 2 workers),
 # the teacher limit_push 2.0 and descend_funnel 4.0, 300k PPO steps, selection on 30 episodes of the
 # stage's own env (the three objects: the held-out one never takes part in training or selection).

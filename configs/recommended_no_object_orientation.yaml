@@ -3,7 +3,7 @@
 # upright at every step; the 46-dim layout stays, so the shipped tools, export included, take these policies as they
 # are), everything else the same.
 #   python -m rs_panda_grasp.curriculum configs/recommended_no_object_orientation.yaml [--seed 1]
-# output: runs/recommended_no_object_orientation/{base,without_screwdriver}/ (results: README "Objects the policy never met")
+# output: runs/recommended_no_object_orientation/{base,without_screwdriver}/ (results: docs/generalisation.md "Objects the policy never met")
 # Why: the bases trained without the screwdriver (configs/recommended_leave_one_out.yaml) grasp it and then bend the
 # wrist instead of lifting; fed their state with the object quaternion held at its value at reset
 # (docs/results/leave_one_out/quat_probe.py), the same policies lift the misses too. Stages (independent, each from scratch):

@@ -4,7 +4,7 @@
 # and recipe (DAgger 8 rounds of 100 episodes, PPO 300k steps), so each Table 1 object gets 4/7 of the
 # shipped base's share of the data.
 #   python -m rs_panda_grasp.curriculum configs/recommended_primitives.yaml [--seed 1]
-# output: runs/recommended_primitives/{base,without_screwdriver}/ (results: README "Objects the policy never met")
+# output: runs/recommended_primitives/{base,without_screwdriver}/ (results: docs/generalisation.md "Objects the policy never met")
 # Stages (independent, each from scratch):
 #   base                 all seven: the Table 1 objects on R (do they pay for the primitives?) and the five
 #                        novel objects of PandaGraspNovelObject, none of which is a primitive here.

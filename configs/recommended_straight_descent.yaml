@@ -2,7 +2,7 @@
 # configs/recommended.yaml's base stage with the teacher descending straight (descend_funnel 0, the
 # ScriptedGrasp default) and everything else the same, training seed 0.
 #   python -m rs_panda_grasp.curriculum configs/recommended_straight_descent.yaml
-# output: runs/recommended_straight_descent/base/ (results: README "Objects the policy never met")
+# output: runs/recommended_straight_descent/base/ (results: docs/generalisation.md "Objects the policy never met")
 # Why: the shipped bases lift the novel 8 cm tall cylinder (PandaGraspNovelObject) 15-18 of 37 on R, their
 # hand hovering over its top; the base trained without the 6 cm cube (configs/recommended_leave_one_out.yaml),
 # the only training object the funnel acts on (objects >= 5 cm tall), lifted it 37/37. This run removes

@@ -1,7 +1,7 @@
 # A base that holds over starts 2.5x as scattered as the paper's: configs/recommended.yaml's base stage trained with
 # joint_noise 0.05 instead of 0.02 (each joint uniform within +-5% of its range around q0), everything else the same.
 #   python -m rs_panda_grasp.curriculum configs/recommended_wide_starts.yaml [--seed 1]
-# output: runs/recommended_wide_starts/{base,blind_primitives}/ (results: README "How far the policy holds")
+# output: runs/recommended_wide_starts/{base,blind_primitives}/ (results: docs/generalisation.md "How far the policy holds")
 # Why: along the start's joint noise the shipped seed 0 base falls to 92/100 at 4% and 82/100 at 6% (any object
 # on R's positions, seeds 424242+), below the teacher it was cloned from (98/100 and 91/100 on the same episodes);
 # along the object's position it holds (96/100 at +-14 cm, trained on +-11 cm). Measured with
