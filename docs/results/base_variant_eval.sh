@@ -14,7 +14,7 @@
 #   obstacles [SEED]             the paper's obstacle scene (the cube at its spot, 2% joint noise), any Table 1 object on
 #                                R without and with the cylinders, the novel objects on R
 #   (the shipped chain's rows: docs/results/recommended/chain_weight3/run.sh)
-# SEED 0 (default) or 1 (curriculum --seed 1: RUNS/seed_1/STAGE, records prefixed seed_1_).
+# SEED 0 (default), or K of curriculum --seed K: RUNS/seed_K/STAGE, records prefixed seed_K_.
 cd "$(dirname "$0")/../.." || exit 1
 D=${D:?set D, the records folder}
 RUNS=${RUNS:?set RUNS, the run folder}
@@ -24,7 +24,8 @@ N='--episodes 200 --seed 424242 --workers 1'
 ev() { name=$1; shift; [ -f $D/$name.json ] && return; OMP_NUM_THREADS=1 .venv/bin/python -m rs_panda_grasp.evaluate "$@" $N --json $D/$name.json > $D/$name.txt 2>&1; tail -1 $D/$name.txt; }
 stage=${1:?base_variant_eval.sh STAGE [SEED] (stages above)}
 trained=${stage%_any}  # base_any evaluates the base stage
-if [ "${2:-0}" = 1 ]; then dir=$RUNS/seed_1/$trained; p=seed_1_; else dir=$RUNS/$trained; p=; fi
+seed=${2:-0}
+if [ "$seed" != 0 ]; then dir=$RUNS/seed_$seed/$trained; p=seed_${seed}_; else dir=$RUNS/$trained; p=; fi
 case $stage in
   base)
     ev ${p}base_novel $dir --env PandaGraspNovelObject $R
