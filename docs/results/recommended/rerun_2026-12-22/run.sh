@@ -14,6 +14,7 @@ ev() { name=$1; shift; [ -f $D/$name.json ] && return; OMP_NUM_THREADS=1 .venv/b
 if [ "$(basename $dir)" = base ]; then
   ev ${p}_cube_R $dir --env PandaGraspCube $R
   ev ${p}_cube_noise $dir --env PandaGraspCube --env-option joint_noise=0.02
+  ev ${p}_any_R $dir --env PandaGraspAnyObject $R   # what the smoothing stage's shares are of (run after the stages' rows)
 else  # a fine-tuning stage: any Table 1 object on R (lifts, band, smoothness), as the shipped stages' rows
   ev ${p}_any_R $dir --env PandaGraspAnyObject $R
 fi
