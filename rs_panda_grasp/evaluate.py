@@ -3,9 +3,9 @@
     python -m rs_panda_grasp.evaluate CHECKPOINT [--env NAME] [--env-option key=value ...]
         [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz] [--perturb key=value ...]
 
-CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
-of ``scripted``, ``random``, ``zero``, ``limit_exit`` (the joint-limit floor the starts set). The deterministic policy runs with its saved
-normalisation. Reported (and written as JSON):
+CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one of ``scripted``,
+``random``, ``zero``, ``limit_exit`` (the joint-limit floor the starts set). The deterministic policy runs with its
+saved normalisation. Reported (and written as JSON, with the environment it ran in: rs_panda_grasp/provenance.py):
 
 * success rate (an episode succeeds if any step is grasped and lifted) with a 95% Wilson interval;
 * mean episode return and mean steps with success;
@@ -13,8 +13,7 @@ normalisation. Reported (and written as JSON):
   the start forces (:func:`band_steps`: a joint that began inside its band and has not left it yet)
   and the steps the policy causes (a joint back inside its band after having been out of it);
 * mean |qddot| over arm joints and steps, and torque smoothness: mean |tau_t - tau_{t-1}|
-  of the commanded arm torques between policy steps, N m (Figs. 8-9);
-* steps with an obstacle collision, episodes with any;
+  of the commanded arm torques between policy steps, N m (Figs. 8-9); steps with an obstacle collision, episodes with any;
 * time to first lift: seconds from the start to the first successful step (successful episodes);
 * how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or
   lifted above the success height without both finger pads on the object (a tilted grasp held by a
@@ -367,6 +366,7 @@ def evaluate(
 
 def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.provenance import software_environment
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
@@ -390,7 +390,7 @@ def main(argv: list[str] | None = None) -> int:
     trace = result.pop("trace", None)
     print(format_result(result))
     if args.json:
-        atomic_write_json(args.json, result, make_parents=True)
+        atomic_write_json(args.json, {**result, "environment": software_environment()}, make_parents=True)
     if args.trace and trace is not None:
         np.savez(args.trace, **trace)
     return 0

@@ -178,6 +178,8 @@ def test_stage_outputs_layout(tiny_run):
         stage = run / name
         for rel in ("final/model.zip", "final/vecnormalize.pkl", "stage.yaml", "progress.csv", "eval.json", "DONE"):
             assert (stage / rel).is_file(), rel
+        sessions = json.loads((stage / "environment.json").read_text())["sessions"]  # where it trained, once
+        assert [s["from_step"] for s in sessions] == [0] and sessions[0]["packages"]["torch"] == th.__version__
         assert (stage / "checkpoints" / "step_100" / "model.zip").is_file()
         assert (stage / "checkpoints" / "step_100" / "vecnormalize.pkl").is_file()
         assert list((stage / "tensorboard").glob("events.out.tfevents.*"))
@@ -382,6 +384,9 @@ def test_kill_9_then_rerun_resumes_the_latest_checkpoint_exactly(tmp_path, captu
     out = capsys.readouterr().out
     assert "first: PPO on PandaGraspCube, 100 steps: done, skipping" in out
     assert f"resuming from checkpoints/step_{steps[-1]} ({steps[-1]:,} of 6,000 steps)" in out
+    assert "another software environment" not in out  # resumed where it began
+    sessions = json.loads((stage / "environment.json").read_text())["sessions"]
+    assert [s["from_step"] for s in sessions] == [0, steps[-1]]
     # the model that went on learning was the latest checkpoint exactly: policy and value weights,
     # Adam's moments, step count and VecNormalize statistics, not the warm start from first/
     assert len(resumed) == 1

@@ -3,6 +3,8 @@
 A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
 
     stage.yaml                     the resolved stage config (env, env_options, algo, ...)
+    environment.json               where it trained: commit, library versions, CPU; one entry per
+                                   start or resume (rs_panda_grasp/provenance.py)
     progress.csv                   learning curve, one row per ``log_every`` steps (training/progress.py)
     tensorboard/                   SB3's logger in tensorboard format, plus our grasp/* scalars
     pretrain.json                  with pretrain.rounds > 0: the DAgger rounds (training/pretrain.py)
@@ -34,6 +36,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 
 from rs_panda_grasp.files import atomic_dir, atomic_write_json, atomic_write_text, remove_leftovers
+from rs_panda_grasp.provenance import ENVIRONMENT_FILE, record_environment
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training import models
 from rs_panda_grasp.training.callbacks import (
@@ -152,9 +155,15 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             model, vecnorm = models.resume_model(stage, venv, ckpt)
             trim_csv(stage_dir / "progress.csv", model.num_timesteps)
             log(f"  resuming from {resume.relative_to(stage_dir)} ({model.num_timesteps:,} of {cfg.timesteps:,} steps)")
+            changed = record_environment(stage_dir, model.num_timesteps)
+            if changed:
+                log(f"  note: another software environment than the stage began in ({'; '.join(changed)}): "
+                    "from here on it is not the run that environment would train")
             wall_offset = ckpt.wall_seconds
         else:
-            (stage_dir / "progress.csv").unlink(missing_ok=True)  # rows of a run killed before its first checkpoint
+            for leftover in ("progress.csv", ENVIRONMENT_FILE):  # records of a run killed before its first checkpoint
+                (stage_dir / leftover).unlink(missing_ok=True)
+            record_environment(stage_dir, 0)
             ckpt = resolve_checkpoint(start) if start is not None else None
             model, vecnorm = models.build_model(stage, venv, ckpt)
             wall_offset = 0.0
