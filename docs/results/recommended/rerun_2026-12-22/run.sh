@@ -2,7 +2,7 @@
 # configs/recommended.yaml trained again with today's code (2026-12-22), to see what "reproduces" means now:
 #   python -m rs_panda_grasp.curriculum configs/recommended.yaml --runs-dir /tmp/rec2 --seed 2
 # (seed 2: its base was trained on 2026-12-17 too, docs/results/recommended/base_eval_mean_rounds4/runs/seed_2/;
-# stopped after the redundancy stage for the session's time). The stages' records are in runs/ beside this file.
+# its obstacle stage trained by the same command in the next session, the same day). The stages' records are in runs/ beside this file.
 # then the base rows of the shipped bases (docs/results/recommended/base_eval_mean_rounds4/: 200 episodes from q0,
 # seeds 424242-424441, one worker), or a fine-tuning stage's any-object row:
 #   bash docs/results/recommended/rerun_2026-12-22/run.sh RUN_DIR PREFIX   (e.g. /tmp/rec2/recommended/seed_2/base s2_base)
@@ -15,6 +15,10 @@ if [ "$(basename $dir)" = base ]; then
   ev ${p}_cube_R $dir --env PandaGraspCube $R
   ev ${p}_cube_noise $dir --env PandaGraspCube --env-option joint_noise=0.02
   ev ${p}_any_R $dir --env PandaGraspAnyObject $R   # what the smoothing stage's shares are of (run after the stages' rows)
+elif [ "$(basename $dir)" = obstacles ]; then  # the paper's obstacle scene with 2% noise, R, R with the cylinders (README's rows)
+  ev ${p}_obstacle_scene $dir --env PandaGraspObstacles --env-option object_xy_range=[0.0,0.0] --env-option joint_noise=0.02
+  ev ${p}_any_R $dir --env PandaGraspAnyObject $R
+  ev ${p}_any_R_cylinders $dir --env PandaGraspAnyObjectObstacles $R
 else  # a fine-tuning stage: any Table 1 object on R (lifts, band, smoothness), as the shipped stages' rows
   ev ${p}_any_R $dir --env PandaGraspAnyObject $R
 fi
