@@ -6,6 +6,9 @@
 # then the base rows of the shipped bases (docs/results/recommended/base_eval_mean_rounds4/: 200 episodes from q0,
 # seeds 424242-424441, one worker), or a fine-tuning stage's any-object row:
 #   bash docs/results/recommended/rerun_2026-12-22/run.sh RUN_DIR PREFIX   (e.g. /tmp/rec2/recommended/seed_2/base s2_base)
+# Seed 4 (twenty-ninth session, a seed no earlier run used), the base only:
+#   python -m rs_panda_grasp.curriculum configs/recommended.yaml --runs-dir /tmp/rec4 --seed 4 --stages base
+#   bash docs/results/recommended/rerun_2026-12-22/run.sh /tmp/rec4/recommended/seed_4/base s4_base
 cd "$(dirname "$0")/../../../.." || exit 1
 dir=${1:?run.sh RUN_DIR PREFIX}; p=${2:?prefix}; D=docs/results/recommended/rerun_2026-12-22
 R='--env-option object_xy_range=[0.08,0.08] --env-option joint_noise=0.02'
