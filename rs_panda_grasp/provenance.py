@@ -145,7 +145,7 @@ def record_environment(stage_dir: Path, from_step: int) -> list[str]:
     sessions = json.loads(path.read_text())["sessions"] if path.is_file() else []
     current = software_environment()
     sessions.append({"started": time.strftime("%Y-%m-%dT%H:%M:%S"), "from_step": int(from_step), **current})
-    atomic_write_json(path, {"sessions": sessions})
+    atomic_write_json(path, {"sessions": sessions}, make_parents=True)  # train_until_final may be called on a new folder
     return differences(sessions[0], current) if len(sessions) > 1 else []
 
 
