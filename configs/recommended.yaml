@@ -17,7 +17,9 @@
 #     lifted 26/40 on R (deterministic, seeds 424242+), a 6 x 100-episode one 96/100 (runs/recommended_lr1e-4,
 #     checkpoints/step_0, seeds 424242-424341);
 #   * networks 256-256 (Table 4: policy 64-64, value 128-128): one policy for four objects and a value of
-#     returns up to ~500; not ablated here;
+#     returns up to ~500. A 512-512 policy (seed 2, paired, docs/measurements.md): clone 85.5% -> 90.5% on the
+#     6 cm cube on R, the selected base 92% -> 93.5%, the nominal cube with noise 93.5% -> 96.5%: inside the
+#     intervals, both below the targets, so not adopted;
 #   * PPO rollouts of 19,200 steps (2 episodes per env) in batches of 2,400, 5 epochs (40 minibatch
 #     updates), lr 1e-4, ent_coef 0, target_kl 0.02 (Table 4: 1,800-step rollouts, batch 512, 60 updates,
 #     3e-4, 1e-4, none): measured from the cloned policy, Table 4's rollouts at lr 1e-4 took the training

@@ -2,7 +2,7 @@
 # 256-256 (the value network unchanged), the base stage only, paired by training seed with recommended.yaml's own
 # base trained on this machine (seed 2: docs/results/recommended/rerun_2026-12-22/; seed 4: runs beside this file).
 #   python -m rs_panda_grasp.curriculum docs/results/recommended/probe_pi512/config.yaml --stages base --seed N
-# Everything below is configs/recommended.yaml's text but for the run name and pi.
+# Everything below is configs/recommended.yaml's text at commit eb98347 but for the run name and pi.
 # Recommended: one robust base policy for every Table 1 object, position and start, then the paper's
 # fine-tuning curriculum (redundancy, smoothing, obstacles), each stage warm-started from the one before.
 #   python -m rs_panda_grasp.curriculum configs/recommended.yaml              (output: runs/recommended/)
