@@ -105,6 +105,12 @@ def test_mismatched_or_incomplete_checkpoints_are_clear_errors(mini_runs, tmp_pa
         CheckpointPolicy(stage / "final")
     assert evaluate_main([str(stage / "final")]) == 2
     assert "shape (3,)" in capsys.readouterr().err
+    records = tmp_path / "records"  # a run's records without its weights, as docs/results/ ships them
+    records.mkdir()
+    for name in ("stage.yaml", "progress.csv", "eval.json"):
+        shutil.copy(mini_runs / "mini" / "base" / name, records / name)
+    assert evaluate_main([str(records)]) == 2
+    assert "a stage folder without weights: no final/model.zip" in capsys.readouterr().err
 
 
 def test_report_has_tables_figures_and_lists_missing(mini_runs):

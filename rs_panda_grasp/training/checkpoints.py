@@ -22,8 +22,9 @@ from rs_panda_grasp.training.algorithms import ALGORITHMS, algorithm_class
 _STEP_NAME = re.compile(r"step_([0-9]+)")
 
 
-class CheckpointError(Exception):
-    """A path that does not hold a complete checkpoint (message says what is missing)."""
+class CheckpointError(ValueError):
+    """A path that does not hold a complete checkpoint (message says what is missing). A ValueError, so
+    that every command-line tool reports it as a bad argument, in one line, instead of a traceback."""
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,10 @@ def resolve_checkpoint(path: str | Path) -> Checkpoint:
                 directory = latest_checkpoint(path) or path
         model_path = directory / "model.zip"
         if not model_path.is_file():
+            if directory == path and (path / "stage.yaml").is_file():
+                raise CheckpointError(
+                    f"{path}: a stage folder without weights: no final/model.zip, no checkpoints/step_N/model.zip "
+                    "and no model.zip (a copy of a run's records, such as the ones under docs/results/, holds none)")
             raise CheckpointError(f"{path}: no model.zip (looked for {model_path})")
     else:
         raise CheckpointError(f"{path}: no such file or folder")
