@@ -12,6 +12,11 @@
 # and each other Table 1 object on R (s4_base_<ENV>_R), for ENV in PandaGraspSmallCube PandaGraspCylinder PandaGraspScrewdriver:
 #   python -m rs_panda_grasp.evaluate /tmp/rec4/recommended/seed_4/base --env ENV --env-option "object_xy_range=[0.08,0.08]" \
 #     --env-option joint_noise=0.02 --episodes 200 --seed 424242 --workers 1 --json s4_base_ENV_R.json
+# Seeds 5 and 6 (thirtieth session, seeds no earlier run used), the base only, the same way as seed 4:
+#   python -m rs_panda_grasp.curriculum configs/recommended.yaml --runs-dir /tmp/recK --seed K --stages base
+#   bash docs/results/recommended/rerun_2026-12-22/run.sh /tmp/recK/recommended/seed_K/base sK_base
+# (and each other Table 1 object on R as for seed 4); every candidate checkpoint held out:
+#   docs/results/recommended/selection_oracle/run.sh
 cd "$(dirname "$0")/../../../.." || exit 1
 dir=${1:?run.sh RUN_DIR PREFIX}; p=${2:?prefix}; D=docs/results/recommended/rerun_2026-12-22
 R='--env-option object_xy_range=[0.08,0.08] --env-option joint_noise=0.02'
