@@ -147,16 +147,29 @@ def _torch_compile(model: Any) -> None:
     model.actor.action_log_prob = th.compile(model.actor.action_log_prob)
 
 
+def update_ratio_label(n_envs: int, train_freq: int, gradient_steps: int) -> str:
+    """The row's note on SAC's update ratio ("" at sac_base's: train_freq 1, gradient_steps -1).
+
+    SB3 (and SBX, which shares its loop) calls train() every ``train_freq`` vec-env steps, i.e. after
+    ``n_envs * train_freq`` env steps, and ``gradient_steps: -1`` means one update per env step collected,
+    run together in that call: train_freq 8 on 4 envs keeps sac_base's ratio, 32 updates a call.
+    """
+    if (train_freq, gradient_steps) == (1, -1):
+        return ""
+    collected = n_envs * train_freq
+    updates = collected if gradient_steps == -1 else gradient_steps
+    ratio = collected / updates
+    label = ", one update per env step" if ratio == 1 else f", one update per {ratio:g} env steps"
+    return label + (f", {updates} per call" if updates > 1 else "")
+
+
 def sac_rows(option: str, n_envs: int, steps: int, train_freq: int = 1, gradient_steps: int = -1) -> tuple[str, tuple[float, float] | str]:
     """(row label, rates or why it could not run) of one SAC implementation; by default at sac_base's
     update ratio (``train_freq`` 1, ``gradient_steps`` -1: one gradient step per env step)."""
     ratio = {"learning_starts": 1000, "train_freq": train_freq, "gradient_steps": gradient_steps}
     sac: dict[str, Any] = {"algo": "sac", "n_envs": n_envs, "sac": ratio}
     warmup = 1200 + n_envs * train_freq  # past learning_starts: the first updates (torch.compile's and JAX's compilation) go untimed
-    where = f"DummyVecEnv x{n_envs}"
-    if (train_freq, gradient_steps) != (1, -1):
-        per_update = n_envs * train_freq / (n_envs if gradient_steps == -1 else gradient_steps)
-        where += f", one update per {per_update:g} env steps"
+    where = f"DummyVecEnv x{n_envs}" + update_ratio_label(n_envs, train_freq, gradient_steps)
     if option == "sb3":
         return f"SAC training (SB3), {where}", training_rate(sac, warmup, steps)
     if option == "sb3-fused":

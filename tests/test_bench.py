@@ -45,3 +45,12 @@ def test_bench_train_sac_row_at_another_update_ratio(tmp_path):
     sac = next(r for r in rows if r["row"].startswith("SAC training"))
     assert sac["row"] == "SAC training (SB3), DummyVecEnv x2, one update per 4 env steps"
     assert sac["steps_per_s"] > 0 and 0.0 < sac["of_env_only"] < 1.5
+
+
+def test_update_ratio_label_counts_updates_as_sb3_runs_them():
+    """gradient_steps -1 is one update per env step collected (SB3's rollout.episode_timesteps), whatever train_freq."""
+    assert bench_train.update_ratio_label(4, 1, -1) == ""
+    assert bench_train.update_ratio_label(4, 8, -1) == ", one update per env step, 32 per call"
+    assert bench_train.update_ratio_label(2, 2, 1) == ", one update per 4 env steps"
+    assert bench_train.update_ratio_label(4, 2, 1) == ", one update per 8 env steps"
+    assert bench_train.update_ratio_label(4, 4, 8) == ", one update per 2 env steps, 8 per call"
