@@ -158,6 +158,8 @@ def update_ratio_label(n_envs: int, train_freq: int, gradient_steps: int) -> str
         return ""
     collected = n_envs * train_freq
     updates = collected if gradient_steps == -1 else gradient_steps
+    if updates <= 0:
+        return ", no updates"
     ratio = collected / updates
     label = ", one update per env step" if ratio == 1 else f", one update per {ratio:g} env steps"
     return label + (f", {updates} per call" if updates > 1 else "")

@@ -54,3 +54,4 @@ def test_update_ratio_label_counts_updates_as_sb3_runs_them():
     assert bench_train.update_ratio_label(2, 2, 1) == ", one update per 4 env steps"
     assert bench_train.update_ratio_label(4, 2, 1) == ", one update per 8 env steps"
     assert bench_train.update_ratio_label(4, 4, 8) == ", one update per 2 env steps, 8 per call"
+    assert bench_train.update_ratio_label(4, 1, 0) == ", no updates"
