@@ -85,3 +85,14 @@ def test_training_imports_no_command_line_module():
 def test_no_module_over_400_lines():
     long = {name: n for name, path in _modules().items() if (n := len(path.read_text().splitlines())) > MAX_LINES}
     assert not long, f"modules over {MAX_LINES} lines: {long}"
+
+
+def test_architecture_map_names_every_module():
+    """docs/architecture.md is the code's map: a module it does not name is one a reader cannot place."""
+    text = (PACKAGE.parent / "docs" / "architecture.md").read_text()
+    unnamed = sorted(
+        str(p.relative_to(PACKAGE.parent))
+        for p in PACKAGE.rglob("*.py")
+        if p.name != "__init__.py" and p.name not in text
+    )
+    assert not unnamed, f"docs/architecture.md does not name: {unnamed}"
