@@ -1,0 +1,58 @@
+# configs/recommended_blind_primitives.yaml reading the object's orientation (the paper's state, as recommended.yaml):
+# the Table 1 objects and the three primitives with the 6 cm cube listed twice. Is that base's reliability (every base
+# target in six of seven runs, against recommended.yaml's five of eight) its shape mix or its blindness?
+#   python -m rs_panda_grasp.curriculum docs/results/primitives_cube2/config.yaml --seed K [--stages base] --runs-dir RUNS
+# Everything else is recommended_blind_primitives.yaml's, stage for stage.
+run: recommended_primitives_cube2
+defaults:
+  env: PandaGraspPrimitives
+  env_options:
+    horizon: 600
+    object_xy_range: [0.11, 0.11]
+    joint_noise: 0.02
+    reward: {lift_height: 2.0}
+    objects: [cube, cube, small_cube, cylinder, screwdriver, tall_box, thin_cylinder, bar]
+  n_envs: 16
+  policy: {pi: [256, 256], vf: [256, 256], log_std_init: -1.5, squash: env}
+  ppo: {learning_rate: 1.0e-4, ent_coef: 0.0, target_kl: 0.02, rollout_steps: 19200, batch_size: 2400, n_epochs: 5, gae_lambda: 0.99}
+  normalize: {update: false}
+  checkpoint_every: 100000
+  eval_episodes: 30
+  select: best
+  timesteps: 300000
+  pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 4, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
+stages:
+  - name: base
+  # The fine-tuning stages' DAgger as in recommended.yaml: the policy acts from the first round, one worker.
+  - name: redundancy
+    start_from: base
+    pretrain: {rounds: 4, episodes_per_round: 100, mean_rounds: 0, workers: 1, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0}}
+  - name: smoothing
+    start_from: redundancy
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher:
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0, smoothness: 3.0}}
+  - name: obstacles
+    start_from: smoothing
+    env: PandaGraspAnyObjectObstacles
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+    timesteps: 240000
+    env_options:
+      object_xy_range: [0.11, 0.11]
+      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+      obstacle_probability: 0.75
+      reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
+    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
