@@ -92,7 +92,7 @@ def test_architecture_map_names_every_module():
     text = (PACKAGE.parent / "docs" / "architecture.md").read_text()
     unnamed = sorted(
         str(p.relative_to(PACKAGE.parent))
-        for p in PACKAGE.rglob("*.py")
+        for p in _modules().values()
         if p.name != "__init__.py" and p.name not in text
     )
     assert not unnamed, f"docs/architecture.md does not name: {unnamed}"
