@@ -304,14 +304,14 @@ def test_dagger_sampler_draws_what_sb3_draws(squash):
     assert not th.equal(ours[0], ours[1])  # it does sample
 
 
-def _pretrained(workers: int, squash: object = "env", mean_rounds: int = 0):
+def _pretrained(workers: int, squash: object = "env", mean_rounds: int = 0, **pretrain_options):
     from rs_panda_grasp.training.pretrain import pretrain
 
     stage = make_stage(
         {"env_options": {"horizon": 80, "object_xy_range": [0.02, 0.02]}, "n_envs": 1,
          "ppo": {"rollout_steps": 80, "batch_size": 40}, "policy": {"pi": [32, 32], "vf": [32, 32], "squash": squash},
          "pretrain": {"rounds": 2, "episodes_per_round": 5, "epochs": 3, "value_epochs": 2, "log_std": -1.0, "workers": workers,
-                      "mean_rounds": mean_rounds}}
+                      "mean_rounds": mean_rounds, **pretrain_options}}
     )
     venv = make_vec_env(stage)
     model, vecnorm = build_model(stage, venv)
@@ -362,4 +362,33 @@ def test_mean_rounds_let_the_policy_act_without_noise_in_process_and_in_workers_
     path = tmp_path / "mean.yaml"
     path.write_text(yaml.safe_dump({"run": "m", "stages": [{"name": "base", "timesteps": 100, "pretrain": {"rounds": 2, "mean_rounds": 3}}]}))
     with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.mean_rounds: more than the stage's 2 rounds"):
+        load_config(path, check_envs=False)
+
+
+def test_failed_starts_are_revisited_latest_first_until_one_lifts():
+    from rs_panda_grasp.training.pretrain import revisit_seeds, update_failed_starts
+
+    failed = update_failed_starts([], [10, 11, 12, 13], [True, False, True, False])
+    assert failed == [11, 13]
+    # 13 is revisited and fails again (it moves to the end), 11 lifts (it leaves), 14 and 15 are new
+    failed = update_failed_starts(failed, [14, 15, 16, 13, 11], [False, True, False, False, True])
+    assert failed == [14, 16, 13]
+    assert revisit_seeds(failed, 2) == [13, 16] and revisit_seeds(failed, 10) == [13, 16, 14] and revisit_seeds(failed, 0) == []
+
+
+def test_revisits_add_episodes_from_failed_starts_and_leave_the_fresh_episodes_as_they_were(tmp_path):
+    """At horizon 80 no episode lifts, so from round 2 (round 1 is the policy's first) each round
+    replays 3 of round 1's starts; rounds up to the first revisit are the same data as without."""
+    from rs_panda_grasp.training.config import load_config
+
+    plain, revisiting = _pretrained(2, rounds=3), _pretrained(2, rounds=3, revisit_failures=3)
+    assert [r.get("revisits") for r in revisiting[0].rounds[1:]] == [0, 0, 3]
+    assert [r["actor_loss"] for r in revisiting[0].rounds[:3]] == [r["actor_loss"] for r in plain[0].rounds[:3]]
+    assert revisiting[0].rounds[3]["actor_loss"] != plain[0].rounds[3]["actor_loss"]
+    assert revisiting[0].env_steps == plain[0].env_steps + 3 * 80
+    assert revisiting[0].rounds[3]["dataset"] == plain[0].rounds[3]["dataset"] + 3 * 80
+    path = tmp_path / "sac.yaml"
+    stage = {"name": "base", "algo": "sac", "timesteps": 100, "pretrain": {"rounds": 1, "revisit_failures": 5}}
+    path.write_text(yaml.safe_dump({"run": "s", "stages": [stage]}))
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.revisit_failures: PPO stages only"):
         load_config(path, check_envs=False)

@@ -316,6 +316,8 @@ def _check_sac_pretrain(where: str, cfg: Mapping[str, Any], fail: Callable[[str,
         return
     if pre["workers"] > 1:
         fail(f"{where}.pretrain.workers", "more than 1 is for PPO stages (a SAC stage's actor acts in the training process)")
+    if pre["revisit_failures"] > 0:
+        fail(f"{where}.pretrain.revisit_failures", "PPO stages only (a SAC stage's pretraining does not revisit starts)")
     horizon = int(cfg["env_options"].get("horizon", PAPER_HORIZON))
     demonstrated = pre["rounds"] * pre["episodes_per_round"] * horizon
     if demonstrated > cfg["sac"]["buffer_size"]:

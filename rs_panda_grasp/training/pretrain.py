@@ -10,6 +10,10 @@ How (Ross et al. 2011, DAgger, with DART-style noise injection):
   rounds 1..   the current policy acts, *sampling* with the stage's exploration noise (the noise
                PPO will use), while a shadow script labels the states it visits with what it would
                do; the dataset grows and the actor is refit on all of it;
+  revisits    with ``revisit_failures: N``, each round the policy acts also replays up to N starts
+               (by their episode seeds) whose earlier episodes did not lift, latest first, until
+               one lifts: the deterministic policy misses a few percent of starts, and their
+               states are otherwise labelled only once;
   last rounds  with ``mean_rounds: N``, the last N rounds the policy acts by its mean, as it is
                evaluated: the sampling noise moves it out of the states where the deterministic
                policy stalls, so only these rounds label them (docs/measurements.md: over four
@@ -169,6 +173,18 @@ def _untrained_success(policy: Any, vecnorm: VecNormalize, env: GraspGymEnv, mod
     return deterministic_success(act, env, episodes, seed)
 
 
+def update_failed_starts(failed: list[int], seeds: list[int], lifted: list[bool]) -> list[int]:
+    """The starts still to revisit after a round: those that failed again or newly, latest last; lifts leave."""
+    done = {s for s, ok in zip(seeds, lifted) if ok}
+    newly = [s for s, ok in zip(seeds, lifted) if not ok]
+    return [s for s in failed if s not in done and s not in newly] + newly
+
+
+def revisit_seeds(failed: list[int], limit: int) -> list[int]:
+    """Up to ``limit`` of the failed starts, the latest first."""
+    return failed[::-1][:limit]
+
+
 def pretrain(
     model: BaseAlgorithm,
     vecnorm: VecNormalize,
@@ -202,7 +218,8 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
     observations: list[np.ndarray] = []
     labels: list[np.ndarray] = []
     rounds: list[dict[str, Any]] = []
-    env_steps = episodes = 0
+    env_steps = episodes = fresh = 0
+    failed: list[int] = []  # seeds of starts whose last policy-acted episode did not lift
     last_round_returns: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
     pool: EpisodeWorkers | None = None
     try:
@@ -222,7 +239,10 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
         for r in range(cfg.rounds):
             policy_acts = not (r == 0 and not warm)
             by_mean = policy_acts and r >= cfg.rounds - cfg.mean_rounds
-            seeds = [SEED_BASE + 100_000 * seed + episodes + i for i in range(cfg.episodes_per_round)]
+            seeds = [SEED_BASE + 100_000 * seed + fresh + i for i in range(cfg.episodes_per_round)]
+            fresh += len(seeds)
+            revisits = revisit_seeds(failed, cfg.revisit_failures) if policy_acts else []
+            seeds += revisits
             normalize = Normalizer.of(vecnorm)
             if pool is not None:
                 round_episodes = pool.collect(seeds, GaussianActor(policy, mode, by_mean) if policy_acts else None, normalize)
@@ -231,9 +251,14 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
                 round_episodes = [collect_episode(env, cfg.teacher, nominal, act, s, gamma) for s in seeds]
             episodes += len(round_episodes)
             env_steps += sum(len(e.obs) for e in round_episodes)
+            if policy_acts:
+                failed = update_failed_starts(failed, seeds, [e.success for e in round_episodes])
+            round_episodes, revisited = round_episodes[: cfg.episodes_per_round], round_episodes[cfg.episodes_per_round :]
             successes = sum(e.success for e in round_episodes)
-            observations.extend(e.obs for e in round_episodes)
-            labels.extend(e.labels for e in round_episodes)
+            revisit_lifts = sum(e.success for e in revisited)
+            for part in (round_episodes, revisited):
+                observations.extend(e.obs for e in part)
+                labels.extend(e.labels for e in part)
             round_obs = [e.obs for e in round_episodes]
             round_returns = [e.returns for e in round_episodes]
             data_obs = np.concatenate(observations)
@@ -243,8 +268,9 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
             loss = _fit_actor(policy, normed, np.concatenate(labels), cfg, squash, rng)
             who = "script" if not policy_acts else ("policy (mean)" if by_mean else "policy (sampled)")
             rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
-                           "dataset": len(data_obs), "actor_loss": loss})
-            log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
+                           "dataset": len(data_obs), "actor_loss": loss, "revisits": len(revisited), "revisit_lifts": revisit_lifts})
+            again = f", revisits lifted {revisit_lifts}/{len(revisited)}" if revisited else ""
+            log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}{again}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
             last_round_returns = (round_obs, round_returns)
         value_obs = vecnorm.normalize_obs(np.concatenate(last_round_returns[0]))
         value_loss = _fit_critic(policy, value_obs, np.concatenate(last_round_returns[1]).astype(np.float32), cfg, rng)

@@ -154,6 +154,10 @@ class PretrainSection:
     mean_rounds: int = option(0, C.integer(0), "the last N rounds the policy acts with its mean (as evaluation "
                               "runs it) instead of sampling, so DAgger labels the states the deterministic policy "
                               "visits, among them those it stalls in, which the sampling noise moves it out of")
+    revisit_failures: int = option(0, C.integer(0), "each round the policy acts, up to N more episodes restarted from "
+                                   "the starts of earlier rounds' episodes that did not lift (the latest first; a start "
+                                   "leaves the list once an episode from it lifts), so DAgger labels the hard starts' "
+                                   "states more often; the fresh episodes' seeds are those of revisit_failures 0")
     value_epochs: int = option(20, C.integer(0), "PPO: critic regression epochs")
     critic_updates: int = option(0, C.integer(0), "SAC: SAC updates of the critics alone on the replay buffer the "
                                  "demonstrations filled, the actor and entropy coefficient put back after each, before "
