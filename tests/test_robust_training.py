@@ -370,7 +370,7 @@ def test_failed_starts_are_revisited_latest_first_until_one_lifts():
 
     failed = update_failed_starts([], [10, 11, 12, 13], [True, False, True, False])
     assert failed == [11, 13]
-    # 13 is revisited and fails again (it moves to the end), 11 lifts (it leaves), 14 and 15 are new
+    # 14 and 16 fail newly, 15 lifts; 13 is revisited and fails again (it moves to the end), 11 lifts (it leaves)
     failed = update_failed_starts(failed, [14, 15, 16, 13, 11], [False, True, False, False, True])
     assert failed == [14, 16, 13]
     assert revisit_seeds(failed, 2) == [13, 16] and revisit_seeds(failed, 10) == [13, 16, 14] and revisit_seeds(failed, 0) == []
