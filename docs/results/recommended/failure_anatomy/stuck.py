@@ -2,10 +2,10 @@
 site's distance to the object's centre, the highest the object rose, how often the stateless DAgger teacher would
 lift, the policy's gripper command and its joint-2 action beside the teacher's label.
 
-    python docs/results/recommended/failure_anatomy/stuck.py STAGE_DIR SEED[,SEED...]
+    python docs/results/recommended/failure_anatomy/stuck.py STAGE_DIR SEED[,SEED...] [nominal]
 
-(6 cm cube on R: object_xy_range [0.08, 0.08], 2% joint noise, from q0; the teacher with recommended.yaml's base
-options limit_push 2.0, descend_funnel 4.0.)
+(6 cm cube on R: object_xy_range [0.08, 0.08], 2% joint noise, from q0; with ``nominal`` the cube at its nominal spot
+with 2% joint noise; the teacher with recommended.yaml's base options limit_push 2.0, descend_funnel 4.0.)
 """
 import sys
 
@@ -18,8 +18,8 @@ from rs_panda_grasp.rollout import run_episode
 TAIL = slice(400, 600)
 
 
-def main(stage_dir: str, seeds: list[int]) -> None:
-    env = make_task("PandaGraspCube", {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02})
+def main(stage_dir: str, seeds: list[int], nominal: bool = False) -> None:
+    env = make_task("PandaGraspCube", {"joint_noise": 0.02} if nominal else {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02})
     policy = policies.load(stage_dir)
     teacher = policies.TeacherPolicy(limit_push=2.0, descend_funnel=4.0)
     for seed in seeds:
@@ -45,4 +45,4 @@ def main(stage_dir: str, seeds: list[int]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], [int(s) for s in sys.argv[2].split(",")])
+    main(sys.argv[1], [int(s) for s in sys.argv[2].split(",")], nominal=sys.argv[3:] == ["nominal"])
