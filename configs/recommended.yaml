@@ -91,7 +91,10 @@ stages:
     # 194 / 185 / 189 of 200 against 190 / 189 / 199 / 196 at 300k); choosing the checkpoint on 100
     # episodes of the 6 cm cube on R (selection section); a sampling std of 0.1 instead of 0.22 (log_std
     # -2.3; seeds 0 / 1: 95% 94% / 98% 99%); DAgger revisiting the starts it failed on (pretrain.revisit_failures 30,
-    # seeds 2, 4, 5, 6: 6 cm cube on R 94.75% against the same seeds' 94.25%, nominal with noise 96.5% against 96.25%).
+    # seeds 2, 4, 5, 6: 6 cm cube on R 94.75% against the same seeds' 94.25%, nominal with noise 96.5% against 96.25%);
+    # a teacher closing within 1.5 cm of its grasp point instead of 2 (close_radius 0.015, seeds 2 / 6: cube on R
+    # 176 / 188, nominal with noise 182 / 187 of 200, against 184 / 185 and 187 / 187: the student grasps lower, then
+    # stalls above the cube instead).
     pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 4, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
     ppo: {gae_lambda: 0.99}        # as the fine-tuning stages: see the header
     normalize: {update: false}
