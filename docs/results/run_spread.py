@@ -1,7 +1,7 @@
 """How much of the base recipes' run-to-run spread is the evaluation's own noise?
 
 Reads the two cube rows (the 6 cm cube on R, the nominal cube with 2% joint noise; 200 episodes from q0,
-seeds 424242-424441, the same starts for every run) of every base run recorded for five recipes, and asks:
+seeds 424242-424441, the same starts for every run) of every base run recorded for six recipes, and asks:
 - do the runs differ by more than 200 binomial episodes would (a chi-square test of equal rates)?
 - if every run were the pooled policy, how often would one meet both targets (>= 95% and >= 98%)?
 - which starts fail in most runs (hard starts, not run noise)?
@@ -33,6 +33,10 @@ RUNS: dict[str, list[tuple[str, str]]] = {
     + [(f"primitives_cube2/seed_{k}_base_cube_R.json", f"primitives_cube2/seed_{k}_base_cube_noise.json") for k in range(1, 6)],
     "cube drawn twice": [("cube_share/base_cube_R.json", "cube_share/base_cube_noise.json")]
     + [(f"cube_share/seed_{k}_base_cube_R.json", f"cube_share/seed_{k}_base_cube_noise.json") for k in range(1, 4)],
+    "blind to the object's orientation": [("no_object_orientation/base_cube_R.json", "no_object_orientation/base_cube_noise.json"),
+                                          ("no_object_orientation/seed_1_base_cube_R.json", "no_object_orientation/seed_1_base_cube_noise.json")]
+    + [(f"no_object_orientation/more_seeds/seed_{k}_base_cube_R.json", f"no_object_orientation/more_seeds/seed_{k}_base_cube_noise.json")
+       for k in (2, 4, 5, 6)],
     "revisiting failed starts": [(f"revisit_failures/seed_{k}_base_cube_R.json", f"revisit_failures/seed_{k}_base_cube_noise.json")
                                  for k in (2, 4, 5, 6)],
 }
