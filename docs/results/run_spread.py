@@ -1,7 +1,7 @@
 """How much of the base recipes' run-to-run spread is the evaluation's own noise?
 
 Reads the two cube rows (the 6 cm cube on R, the nominal cube with 2% joint noise; 200 episodes from q0,
-seeds 424242-424441, the same starts for every run) of every base run recorded for six recipes, and asks:
+seeds 424242-424441, the same starts for every run) of every base run recorded for seven recipes, and asks:
 - do the runs differ by more than 200 binomial episodes would (a chi-square test of equal rates)?
 - if every run were the pooled policy, how often would one meet both targets (>= 95% and >= 98%)?
 - which starts fail in most runs (hard starts, not run noise)?
@@ -37,6 +37,8 @@ RUNS: dict[str, list[tuple[str, str]]] = {
                                           ("no_object_orientation/seed_1_base_cube_R.json", "no_object_orientation/seed_1_base_cube_noise.json")]
     + [(f"no_object_orientation/more_seeds/seed_{k}_base_cube_R.json", f"no_object_orientation/more_seeds/seed_{k}_base_cube_noise.json")
        for k in (2, 4, 5, 6)],
+    "blind, the cube drawn twice (no primitives)": [("blind_cube2/base_cube_R.json", "blind_cube2/base_cube_noise.json")]
+    + [(f"blind_cube2/seed_{k}_base_cube_R.json", f"blind_cube2/seed_{k}_base_cube_noise.json") for k in (1, 2, 3)],
     "revisiting failed starts": [(f"revisit_failures/seed_{k}_base_cube_R.json", f"revisit_failures/seed_{k}_base_cube_noise.json")
                                  for k in (2, 4, 5, 6)],
 }
