@@ -6,7 +6,7 @@ seeds 424242-424441, the same starts for every run) of every base run recorded f
 - if every run were the pooled policy, how often would one meet both targets (>= 95% and >= 98%)?
 - which starts fail in most runs (hard starts, not run noise)?
 
-    python docs/results/run_spread.py        (from the repository root; prints the table of docs/measurements.md)
+    python docs/results/run_spread.py        (from the repository root; prints the tables of docs/measurements.md; the recipes added after its run-spread section are in their own sections)
 """
 
 from __future__ import annotations
