@@ -3,6 +3,8 @@
 # Which part steadies the blind-primitives recipe (six of seven runs meet every base target)? Blindness alone meets
 # them in four of six runs, the cube drawn twice reading the orientation in one of four (docs/measurements.md).
 #   python -m rs_panda_grasp.curriculum docs/results/blind_cube2/config.yaml --seed K --runs-dir RUNS
+# The fine-tuning stages are configs/recommended_blind_primitives.yaml's, key for key (its comments say why); they
+# inherit this base's object mix. Bases for seeds 0 and 1 are shipped in runs/recommended_blind_cube2/.
 run: recommended_blind_cube2
 defaults:
   env: PandaGraspAnyObject
@@ -24,3 +26,35 @@ defaults:
   pretrain: {rounds: 8, episodes_per_round: 100, mean_rounds: 4, workers: 2, teacher: {limit_push: 2.0, descend_funnel: 4.0}}
 stages:
   - name: base
+  - name: redundancy
+    start_from: base
+    pretrain: {rounds: 4, episodes_per_round: 100, mean_rounds: 0, workers: 1, teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.12}}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0}}
+  - name: smoothing
+    start_from: redundancy
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher:
+        {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.4, approach_height: 0.03, descend_cone: 0.6, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 4.0, lift_speed: 0.2, upper_arm_roll_weight: 0.1, forearm_roll_weight: 0.2, shoulder_lift: true}
+    timesteps: 240000
+    env_options: {reward: {joint_limits: 1.0, smoothness: 3.0}}
+  - name: obstacles
+    start_from: smoothing
+    env: PandaGraspAnyObjectObstacles
+    pretrain:
+      rounds: 4
+      episodes_per_round: 100
+      mean_rounds: 0
+      workers: 1
+      teacher: {limit_push: 2.0, descend_funnel: 4.0, lift_to: 0.13, approach_height: 0.05, max_speed: 0.25, brake_deceleration: 2.0, joint_acceleration_limit: 6.0}
+    timesteps: 240000
+    env_options:
+      object_xy_range: [0.11, 0.11]
+      objects: [cube, cube, cube, small_cube, cylinder, screwdriver]
+      obstacle_probability: 0.75
+      reward: {joint_limits: 1.0, smoothness: 0.5, collision: 5.0}
+    selection: {episodes: 100, env_options: {objects: [cube, small_cube, cylinder, screwdriver], object_xy_range: [0.08, 0.08], obstacle_probability: 1.0}}
