@@ -93,6 +93,9 @@ class ScriptedGrasp:
     #: towards a target is capped at sqrt(2 a d) at distance d, so it arrives at a constant deceleration
     #: of this many m/s^2 instead of the P law's exponential approach (0: off).
     brake_deceleration: float = 0.0
+    #: Far from its target the hand may go this many m/s per m of distance, above ``max_speed`` (0: off).
+    #: The slow smoothing teacher reached far 6 cm cubes after step 330 of 600 and ran out of episode.
+    far_speed_gain: float = 0.0
     #: Joint acceleration bound, rad/s^2 (0: off): each joint's reference stays within bound / k_v of
     #: its measured velocity, so the velocity law's acceleration k_v (ref - qdot) is at most the bound
     #: on every joint alike (a bound on ref - qdot alone would starve the wrist, k_v 0.5 and 0.1).
@@ -134,9 +137,10 @@ class ScriptedGrasp:
 
     def speed_cap(self, distance: float) -> float:
         """The hand's top speed (m/s) at ``distance`` (m) from its target: max_speed, braking near it."""
+        top = max(self.max_speed, self.far_speed_gain * distance)
         if self.brake_deceleration > 0.0:
-            return min(self.max_speed, math.sqrt(2.0 * self.brake_deceleration * distance))
-        return self.max_speed
+            return min(top, math.sqrt(2.0 * self.brake_deceleration * distance))
+        return top
 
     def _object_height_m(self) -> float:
         """The object's height at rest: twice its centre's height above what it stands on."""

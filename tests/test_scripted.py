@@ -149,6 +149,29 @@ def test_braking_caps_the_hands_speed_at_constant_deceleration(cube_env):
     assert run_scripted_episode(cube_env, script)["success"]
 
 
+def test_far_speed_gain_lets_a_far_hand_exceed_max_speed_and_brakes_it_the_same_near_the_target():
+    # far: max(max_speed, gain * d); near: the braking cap sqrt(2 a d) as without it; off (0): max_speed
+    slow = ScriptedGrasp(max_speed=0.25, brake_deceleration=2.0)
+    fast = ScriptedGrasp(max_speed=0.25, brake_deceleration=2.0, far_speed_gain=1.5)
+    assert slow.speed_cap(0.3) == 0.25
+    assert np.isclose(fast.speed_cap(0.3), 0.45)
+    assert fast.speed_cap(0.1) == 0.25  # 1.5 * 0.1 < max_speed
+    assert fast.speed_cap(0.005) == slow.speed_cap(0.005) == np.sqrt(2 * 2.0 * 0.005)
+    # and the teacher reaches a far start's cube sooner
+    env = make_task("PandaGraspCube", {"object_xy_range": [0.08, 0.08], "joint_noise": 0.02})
+    first_close = {}
+    for gain in (0.0, 1.5):
+        from rs_panda_grasp.policies import TeacherPolicy
+
+        policy = TeacherPolicy(limit_push=2.0, descend_funnel=4.0, approach_height=0.03, descend_cone=0.6, max_speed=0.25,
+                               brake_deceleration=2.0, joint_acceleration_limit=4.0, far_speed_gain=gain)
+        stages: list[str] = []
+        rollout.run_episode(env, policy, 424250, on_step=lambda step: stages.append(policy.script.stage))
+        first_close[gain] = stages.index("close") if "close" in stages else len(stages)
+    env.close()
+    assert first_close[1.5] < first_close[0.0] - 20
+
+
 def test_lift_speed_caps_the_hands_rise_and_not_the_approach():
     env = make_task("PandaGraspCube", {"horizon": 600})
     rises: dict[float, list[float]] = {}
