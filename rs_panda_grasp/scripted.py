@@ -23,6 +23,11 @@ from rs_panda_grasp.tasks.base import PandaGraspEnv
 UPPER_ARM_ROLL, FOREARM_ROLL = 2, 4
 #: Arm joint index of the Panda's shoulder pitch (joint 2), the joint that raises the hand most per radian.
 SHOULDER = 1
+#: Options that may be negative: ``grasp_depth`` < 0 grasps above the object's origin.
+SIGNED_OPTIONS = frozenset({"grasp_depth"})
+#: Options that must be > 0: the task gain and top speed scale every command, and the roll weights divide
+#: (the weighted least squares minimises qdot_i^2 / w_i).
+POSITIVE_OPTIONS = frozenset({"gain", "max_speed", "upper_arm_roll_weight", "forearm_roll_weight"})
 
 
 @dataclass
@@ -115,6 +120,26 @@ class ScriptedGrasp:
     #: acceleration; one joint pays once. The hand pitches by the lift's angle (~0.2 rad), which
     #: neither the grasp nor the success test minds (docs/measurements.md).
     shoulder_lift: bool = False
+
+    def __post_init__(self) -> None:
+        problem = self.option_problem()
+        if problem is not None:
+            raise ValueError(f"ScriptedGrasp: {problem}")
+
+    def option_problem(self) -> str | None:
+        """What is out of range among the numeric options, or None: a teacher config is checked before it runs."""
+        for name, value in vars(self).items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or name in SIGNED_OPTIONS:
+                continue
+            if not math.isfinite(value):
+                return f"{name} must be a finite number, got {value!r}"
+            if name in POSITIVE_OPTIONS and value <= 0.0:
+                return f"{name} must be > 0, got {value!r}"
+            if value < 0.0:
+                return f"{name} must be >= 0 (0 turns it off where it is optional), got {value!r}"
+        if self.limit_margin >= 0.5:
+            return f"limit_margin is a fraction of each joint's range from its nearer limit, < 0.5; got {self.limit_margin!r}"
+        return None
 
     def reset(self, env: PandaGraspEnv) -> None:
         self.env = env

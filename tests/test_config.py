@@ -93,6 +93,8 @@ def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
         (with_stage(policy={"mean_bound": -1.0}), "stages[1].policy.mean_bound", "a number > 0"),
         (with_stage(select="first"), "stages[1].select", "one of last, best"),
         (with_stage(scripted_start_final=1.5), "stages[1].scripted_start_final", "a probability in [0, 1]"),
+        (with_stage(pretrain={"rounds": 1, "teacher": {"max_speed": -0.25}}), "stages[1].pretrain.teacher", "max_speed must be > 0"),
+        (with_stage(pretrain={"rounds": 1, "teacher": {"far_speed_gain": -1.5}}), "stages[1].pretrain.teacher", "far_speed_gain must be >= 0"),
     ],
 )
 def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, config, key, problem):

@@ -1,6 +1,7 @@
 """A Jacobian-based scripted grasp proves the task solvable and success detected."""
 
 import numpy as np
+import pytest
 
 from rs_panda_grasp import rollout
 from rs_panda_grasp.gym_env import make_task
@@ -306,3 +307,24 @@ def test_roll_weights_also_shape_the_clamped_solution(cube_env):
 
     assert objective(qdot[both], both) < objective(qdot[(1.0, 1.0)], both)
     assert objective(qdot[(1.0, 1.0)], (1.0, 1.0)) < objective(qdot[both], (1.0, 1.0))
+
+
+@pytest.mark.parametrize(
+    "options, problem",
+    [
+        ({"max_speed": 0.0}, "max_speed must be > 0"),
+        ({"forearm_roll_weight": -0.2}, "forearm_roll_weight must be > 0"),
+        ({"brake_deceleration": -2.0}, "brake_deceleration must be >= 0"),
+        ({"close_steps": -1}, "close_steps must be >= 0"),
+        ({"approach_height": float("inf")}, "approach_height must be a finite number"),
+        ({"limit_margin": 0.5}, "limit_margin is a fraction"),
+    ],
+)
+def test_teacher_options_out_of_range_are_named(options, problem):
+    with pytest.raises(ValueError, match=problem):
+        ScriptedGrasp(**options)
+
+
+def test_teacher_options_in_range_are_accepted_grasp_depth_may_be_negative():
+    script = ScriptedGrasp(grasp_depth=-0.02, far_speed_gain=0.0, limit_margin=0.22, brake_deceleration=2.0)
+    assert script.option_problem() is None and script.grasp_depth == -0.02

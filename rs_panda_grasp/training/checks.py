@@ -111,6 +111,10 @@ def teacher(v: Any) -> str | None:
                 return f"true or false for teacher.{key}"
         elif not is_number(value):
             return f"a number for teacher.{key}"
+    try:
+        ScriptedGrasp(**v)
+    except ValueError as error:  # a value out of range, named by ScriptedGrasp.option_problem
+        return f"teacher options in range ({error})"
     return None
 
 
