@@ -74,6 +74,26 @@ def check_existing_output(cur: Curriculum, runs_dir: Path, ignore: tuple[str, ..
             )
 
 
+def check_start_stages(cur: Curriculum, runs_dir: Path) -> None:
+    """Refuse, before anything runs, a stage whose ``start_from`` stage is left out (``--stages``) and not
+    finished in this run folder: it would fail only when its turn came, after the earlier stages."""
+    kept = {s.name for s in cur.stages}
+    for stage in cur.stages:
+        if stage.start_stage is None or stage.start_stage in kept:
+            continue
+        start = runs_dir / cur.run / stage.start_stage
+        if (start / "final").is_dir():
+            continue
+        hint = ""
+        unseeded = runs_dir / cur.run.rsplit("/seed_", 1)[0] / stage.start_stage
+        if "/seed_" in cur.run and (unseeded / "final").is_dir():
+            hint = f" ({unseeded} is the run without --seed: train seed 0 without --seed to start from it)"
+        raise ConfigError(
+            f"{cur.path}: stages[{stage.index}].start_from: stage {stage.start_stage!r} is not run here (--stages) "
+            f"and {start} has no final/ policy; run that stage first{hint}"
+        )
+
+
 def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> dict[str, dict]:
     """Run (or finish) every stage in order; returns each stage's evaluation."""
     from rs_panda_grasp.training.stage import (
@@ -218,6 +238,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         cur = select_stages(load_config(args.config), args.seed, args.stages)
         check_existing_output(cur, args.runs_dir, ignore=SELECTION_KEYS if args.reselect else ())
+        if not args.reselect:
+            check_start_stages(cur, args.runs_dir)
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT

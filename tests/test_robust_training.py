@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import pickle
+import shutil
 from collections import Counter
 
 import numpy as np
@@ -184,6 +185,14 @@ def test_seed_and_stages_flags_run_one_stage_under_seed_folder(tmp_path, capsys)
     assert "[1/1] later:" in capsys.readouterr().out  # counted among the stages run, not the config's
     assert curriculum([str(path), "--runs-dir", str(runs), "--stages", "nope"]) == 2
     assert "unknown stage" in capsys.readouterr().err
+    # A kept stage whose start is left out and not trained there is refused before anything runs,
+    # with a hint where the same stage lies under another seed's folder.
+    shutil.copytree(stage / "final", runs / "seeded" / "base" / "final")  # as if trained without --seed
+    assert curriculum([str(path), "--runs-dir", str(runs), "--seed", "2", "--stages", "later", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert f"stages[1].start_from: stage 'base' is not run here (--stages) and {runs / 'seeded' / 'seed_2' / 'base'} has no final/" in err
+    assert f"{runs / 'seeded' / 'base'} is the run without --seed" in err
+    assert not (runs / "seeded" / "seed_2").exists()
 
 
 @pytest.mark.parametrize("squash", ["env", True])
