@@ -311,6 +311,8 @@ def test_load_policy_accepts_every_checkpoint_form(tiny_run):
         load_policy(stage / "final_missing")
     with pytest.raises(CheckpointError, match="no model.zip"):
         load_policy(stage / "tensorboard")
+    with pytest.raises(CheckpointError, match=r"a run folder, not a stage; name one of its stages: .*base, .*penalised"):
+        load_policy(run)
 
 
 def test_tanh_squashed_policy_bounds_and_consistent_log_prob():

@@ -92,6 +92,10 @@ def resolve_checkpoint(path: str | Path) -> Checkpoint:
                 raise CheckpointError(
                     f"{path}: a stage folder without weights: no final/model.zip, no checkpoints/step_N/model.zip "
                     "and no model.zip (a copy of a run's records, such as the ones under docs/results/, holds none)")
+            stages = sorted(p.name for p in path.iterdir() if (p / "stage.yaml").is_file())
+            if stages:  # a run folder: its stages are what can be loaded
+                raise CheckpointError(f"{path}: a run folder, not a stage; name one of its stages: "
+                                      + ", ".join(str(path / name) for name in stages))
             raise CheckpointError(f"{path}: no model.zip (looked for {model_path})")
     else:
         raise CheckpointError(f"{path}: no such file or folder")
