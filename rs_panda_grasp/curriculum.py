@@ -186,13 +186,14 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
 
 def reselect(cur: Curriculum, runs_dir: Path) -> int:
     """``--reselect``: every stage of ``cur`` chooses its final/ again (training/stage.py's reselect_stage)."""
+    from rs_panda_grasp.files import FolderBusy
     from rs_panda_grasp.training.stage import reselect_stage
 
     for stage in cur.stages:
         stage_dir = runs_dir / cur.run / stage.name
         try:
             result = reselect_stage(stage, stage_dir, log=lambda msg: print(msg, flush=True))
-        except ValueError as exc:
+        except (ValueError, FolderBusy) as exc:
             print(exc, file=sys.stderr)
             return USAGE_EXIT
         print(f"  {stage.name}: evaluation success {result['success_rate']:.0%} over {result['episodes']} episodes", flush=True)
@@ -248,6 +249,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.reselect:
         return reselect(cur, args.runs_dir)
+    from rs_panda_grasp.files import FolderBusy
     from rs_panda_grasp.training.divergence import TrainingDiverged
 
     try:
@@ -255,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("\ninterrupted; rerun the same command to resume from the latest checkpoint", file=sys.stderr)
         return 130
-    except TrainingDiverged as exc:
+    except (TrainingDiverged, FolderBusy) as exc:
         print(exc, file=sys.stderr)
         return 1
     return 0

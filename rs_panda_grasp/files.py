@@ -2,16 +2,20 @@
 
 Everything is written under a temporary name in the same folder (so the rename stays on one file
 system) and moved into place with ``os.replace``. This is the one place that does it: checkpoints,
-stage files, JSON results, exported policies, videos and reports all come through here.
+stage files, JSON results, exported policies, videos and reports all come through here. A stage folder
+being written is also locked (:func:`folder_lock`): a second process writing it would delete the first's
+temporary files as leftovers.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import shutil
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -65,3 +69,39 @@ def remove_leftovers(*folders: Path) -> None:
     for folder in folders:
         for leftover in folder.glob(".tmp-*"):
             shutil.rmtree(leftover) if leftover.is_dir() else leftover.unlink()
+
+
+#: The lock file a folder being written holds (removed when its writer is done).
+LOCK_NAME = ".lock"
+
+
+class FolderBusy(RuntimeError):
+    """Another live process holds the folder's lock."""
+
+
+@contextlib.contextmanager
+def folder_lock(folder: Path) -> Iterator[None]:
+    """Hold ``folder``'s (an existing folder's) lock (an advisory ``flock`` the kernel drops when the holder dies, so a killed run
+    leaves no stale lock) while the block runs; :class:`FolderBusy` if another process holds it."""
+    path = folder / LOCK_NAME
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.read(fd, 32).decode(errors="replace").strip() or "unknown"
+            os.close(fd)
+            raise FolderBusy(f"{folder} is being written by another process (pid {holder}); wait for it or stop it") from None
+        try:  # the holder before us may have removed the file after we opened it: lock the file at the path
+            if os.fstat(fd).st_ino == os.stat(path).st_ino:
+                break
+        except FileNotFoundError:
+            pass
+        os.close(fd)
+    try:
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        yield
+    finally:
+        path.unlink(missing_ok=True)
+        os.close(fd)

@@ -404,6 +404,29 @@ def test_kill_9_then_rerun_resumes_the_latest_checkpoint_exactly(tmp_path, captu
     assert not list(stage.rglob(".tmp-*"))
 
 
+def test_a_second_process_on_a_stage_being_trained_is_refused_and_a_killed_holder_frees_it(tmp_path, capsys):
+    """Two runs on one stage folder would race (each deletes the other's temporary files as leftovers)."""
+    runs = tmp_path / "runs"
+    stage = runs / "tiny" / "base"
+    stage.mkdir(parents=True)
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time; from pathlib import Path; from rs_panda_grasp.files import folder_lock\n"
+         "with folder_lock(Path(sys.argv[1])):\n    print('held', flush=True); time.sleep(300)", str(stage)],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        assert main([str(write_config(tmp_path, TINY)), "--runs-dir", str(runs), "--no-progress"]) == 1
+        err = capsys.readouterr().err.strip()
+        assert err == f"{stage} is being written by another process (pid {holder.pid}); wait for it or stop it"
+        assert sorted(p.name for p in stage.iterdir()) == [".lock"]  # nothing of the stage written
+    finally:
+        os.kill(holder.pid, signal.SIGKILL)
+        holder.wait()
+    assert (stage / ".lock").exists()  # left by the killed holder, but its flock died with it
+    assert main([str(write_config(tmp_path, TINY)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert (stage / "DONE").is_file() and not (stage / ".lock").exists()
+
+
 def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it(tmp_path, capture_learn):
     """SAC, interrupted by SIGINT (Ctrl-C) between periodic checkpoints: the run saves where it is,
     replay buffer included, exits 130; the rerun loads weights, optimizers, entropy coefficient,

@@ -35,7 +35,7 @@ import yaml
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 
-from rs_panda_grasp.files import atomic_dir, atomic_write_json, atomic_write_text, remove_leftovers
+from rs_panda_grasp.files import atomic_dir, atomic_write_json, atomic_write_text, folder_lock, remove_leftovers
 from rs_panda_grasp.provenance import ENVIRONMENT_FILE, record_environment
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training import models
@@ -78,16 +78,17 @@ def run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool 
     """Train the stage to its timesteps (resuming from its latest checkpoint if any), save, evaluate, mark DONE.
 
     Numpy's BLAS on one thread throughout: the scripted warm starts and DAgger's teacher then compute
-    the same numbers on any machine (rs_panda_grasp/threads.py).
+    the same numbers on any machine (rs_panda_grasp/threads.py). The stage folder is locked throughout:
+    a second process on the same stage is refused (``files.FolderBusy``) instead of racing this one.
     """
-    with single_blas_thread():
+    stage_dir.mkdir(parents=True, exist_ok=True)
+    with folder_lock(stage_dir), single_blas_thread():
         return _run_stage(stage, stage_dir, start, progress, log)
 
 
 def _run_stage(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> dict[str, Any]:
     cfg = stage.settings
     th.set_num_threads(cfg.torch_threads)
-    stage_dir.mkdir(parents=True, exist_ok=True)
     remove_leftovers(stage_dir, stage_dir / "checkpoints")
     if not (stage_dir / "stage.yaml").exists():
         atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
@@ -114,6 +115,15 @@ def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = p
     stage kept its last weights), so no weights are lost; then the usual selection and evaluation
     run and ``DONE`` is written again.
     """
+    if not (stage_dir / "DONE").is_file():
+        raise ValueError(f"{stage_dir}: not finished (no DONE): run the stage instead")
+    with folder_lock(stage_dir):
+        _move_selection_aside(stage, stage_dir, log)
+    return run_stage(stage, stage_dir, None, progress=False, log=log)
+
+
+def _move_selection_aside(stage: Stage, stage_dir: Path, log: Callable[[str], None]) -> None:
+    """Check that the stage can be reselected, and move its records to ``previous_selection/``."""
     if stage.settings.select != "best":
         raise ValueError(f"{stage_dir}: --reselect needs select: best in the config (it has {stage.settings.select!r})")
     if not (stage_dir / "DONE").is_file():
@@ -141,7 +151,6 @@ def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = p
         final.rename(last)  # select: last: final/ was the last weights
     atomic_write_text(stage_dir / "stage.yaml", stage_yaml(stage))
     log(f"  reselecting {stage_dir} (previous records in {previous.name}/)")
-    return run_stage(stage, stage_dir, None, progress=False, log=log)
 
 
 def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progress: bool, log: Callable[[str], None]) -> None:
