@@ -174,6 +174,8 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
     if len(set(policies)) != len(policies):
         raise ValueError("a policy is given twice")
     if not values:

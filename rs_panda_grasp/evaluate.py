@@ -328,6 +328,8 @@ def evaluate(
 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
     perturb = Perturbations.parse(perturbations)
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
     env_name, options = episode_task(probe, env_name, env_options)

@@ -114,8 +114,10 @@ def test_the_command_writes_the_table_and_the_plot_and_names_bad_input(tmp_path,
     assert E.main(["zero", "--axis", "joint_noise", "0", "--env-option", "joint_noise=0.02"]) == 2
     assert E.main(["zero", "--axis", "joint_noise"]) == 2
     assert E.main(["zero", "--axis", "joint_noise", "0", "--threshold", "1.5"]) == 2
+    assert E.main(["zero", "--axis", "joint_noise", "0", "--workers", "0"]) == 2
     errors = capsys.readouterr().err
     assert "--json" in errors and "also fixed" in errors and "at least one value" in errors and "--threshold" in errors
+    assert "workers must be >= 1" in errors
 
 
 @pytest.mark.skipif(not SHIPPED_BASE.is_dir(), reason="the shipped base is not in this checkout")

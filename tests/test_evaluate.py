@@ -80,6 +80,8 @@ def test_failures_are_told_apart_and_counted():
 def test_bad_checkpoint_is_a_clear_error(tmp_path, capsys):
     assert main([str(tmp_path / "missing.zip")]) == 2
     assert "does not exist" in capsys.readouterr().err
+    assert main(["zero", "--episodes", "2", "--workers", "0", "--json", str(tmp_path / "w.json")]) == 2
+    assert "workers must be >= 1" in capsys.readouterr().err and not (tmp_path / "w.json").exists()
 
 
 RANDOMISED = {"horizon": 40, "object_xy_range": [0.05, 0.05], "joint_noise": 0.02}
