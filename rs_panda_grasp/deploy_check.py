@@ -151,12 +151,11 @@ def check(
 
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.gym_env import make_task, split_options
-    from rs_panda_grasp.policies import load
+    from rs_panda_grasp.policies import check_episode_counts, load
     from rs_panda_grasp.rollout import run_episode
 
     torch.set_num_threads(1)
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    check_episode_counts(episodes)
     policy = load(policy_spec)
     options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
     options.update(env_options or {})

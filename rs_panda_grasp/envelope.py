@@ -169,13 +169,10 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
     from rs_panda_grasp.evaluate import episode_task
     from rs_panda_grasp.files import atomic_write_json
     from rs_panda_grasp.perturbations import Perturbations
-    from rs_panda_grasp.policies import load
+    from rs_panda_grasp.policies import check_episode_counts, load
     from rs_panda_grasp.training.config import check_env_options
 
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    if workers is not None and workers < 1:
-        raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
+    check_episode_counts(episodes, workers)
     if len(set(policies)) != len(policies):
         raise ValueError("a policy is given twice")
     if not values:

@@ -324,12 +324,9 @@ def evaluate(
     """
     from rs_panda_grasp.gym_env import task_class
     from rs_panda_grasp.perturbations import Perturbations
-    from rs_panda_grasp.policies import load
+    from rs_panda_grasp.policies import check_episode_counts, load
 
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    if workers is not None and workers < 1:
-        raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
+    check_episode_counts(episodes, workers)
     perturb = Perturbations.parse(perturbations)
     probe = load(policy_spec)  # fail early on a missing or mismatched checkpoint
     env_name, options = episode_task(probe, env_name, env_options)

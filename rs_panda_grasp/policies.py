@@ -224,6 +224,14 @@ def parse_env_options(items: list[str] | None, what: str = "env option") -> dict
     return options
 
 
+def check_episode_counts(episodes: int, workers: int | None = None) -> None:
+    """Refuse, before anything runs, an episode count below 1 or a worker count below 1 (None: the default)."""
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
+
+
 def add_rollout_arguments(parser: Any, episodes: int, seed: int) -> None:
     """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output."""
     parser.add_argument("--env", help="task name (default: the policy's training env)")
