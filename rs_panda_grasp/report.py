@@ -318,6 +318,9 @@ _SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstac
 
 def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None) -> pathlib.Path:
     """Evaluate what the run holds and write REPORT.md with its figures; returns the report path."""
+    from rs_panda_grasp.policies import check_episode_counts
+
+    check_episode_counts(episodes, workers)
     run_dir = pathlib.Path(run_dir)
     if not run_dir.is_dir():
         raise FileNotFoundError(f"run directory {run_dir} does not exist")

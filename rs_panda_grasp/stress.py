@@ -70,7 +70,9 @@ def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed:
            conditions: list[str], out: Path | None, log=print) -> dict[str, dict]:
     """Evaluate ``policy`` under each named condition; returns condition -> evaluation result."""
     from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.policies import check_episode_counts
 
+    check_episode_counts(episodes, workers)  # before the first condition, not after it
     results: dict[str, dict] = {}
     for name in conditions:
         result = evaluate(policy, env, dict(env_options), episodes, seed, workers, perturbations=CONDITIONS[name])

@@ -114,6 +114,9 @@ def test_mismatched_or_incomplete_checkpoints_are_clear_errors(mini_runs, tmp_pa
 
 
 def test_report_has_tables_figures_and_lists_missing(mini_runs):
+    with pytest.raises(ValueError, match="workers must be >= 1"):  # before any evaluation or figure
+        build_report(mini_runs / "mini", episodes=1, workers=0)
+    assert not (mini_runs / "mini" / "report").exists()
     run = load_run(mini_runs / "mini")
     assert set(classify(run)) == {"base", "redundancy", "smoothing", "obstacles"}
     report = build_report(mini_runs / "mini", episodes=1, workers=1)

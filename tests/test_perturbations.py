@@ -164,6 +164,8 @@ def test_stress_table_compares_each_condition_with_the_unperturbed_cell(tmp_path
     capsys.readouterr()
     assert stress_main(["scripted", "--conditions", "none", "gravity_x2"]) == 2
     assert "unknown condition(s) gravity_x2; valid: none, delay_4ms" in capsys.readouterr().err
+    assert stress_main(["scripted", "--conditions", "none", "--workers", "0", "--out", str(tmp_path / "w")]) == 2
+    assert "workers must be >= 1" in capsys.readouterr().err and not (tmp_path / "w").exists()
 
 
 def test_stress_table_adds_the_successes_per_object_on_a_mixed_scene():
