@@ -20,6 +20,7 @@ from pathlib import Path
 
 import yaml
 
+from rs_panda_grasp.files import FolderBusy
 from rs_panda_grasp.training.config import (
     CONFIGS_DIR,
     SELECTION_KEYS,
@@ -186,7 +187,6 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
 
 def reselect(cur: Curriculum, runs_dir: Path) -> int:
     """``--reselect``: every stage of ``cur`` chooses its final/ again (training/stage.py's reselect_stage)."""
-    from rs_panda_grasp.files import FolderBusy
     from rs_panda_grasp.training.stage import reselect_stage
 
     for stage in cur.stages:
@@ -249,7 +249,6 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.reselect:
         return reselect(cur, args.runs_dir)
-    from rs_panda_grasp.files import FolderBusy
     from rs_panda_grasp.training.divergence import TrainingDiverged
 
     try:

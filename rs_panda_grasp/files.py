@@ -81,8 +81,10 @@ class FolderBusy(RuntimeError):
 
 @contextlib.contextmanager
 def folder_lock(folder: Path) -> Iterator[None]:
-    """Hold ``folder``'s (an existing folder's) lock (an advisory ``flock`` the kernel drops when the holder dies, so a killed run
-    leaves no stale lock) while the block runs; :class:`FolderBusy` if another process holds it."""
+    """Hold an existing ``folder``'s lock while the block runs; :class:`FolderBusy` if another process holds it.
+
+    An advisory ``flock``, which the kernel drops when its holder dies: a killed run leaves no stale lock.
+    """
     path = folder / LOCK_NAME
     while True:
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)

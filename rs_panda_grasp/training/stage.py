@@ -123,11 +123,9 @@ def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = p
 
 
 def _move_selection_aside(stage: Stage, stage_dir: Path, log: Callable[[str], None]) -> None:
-    """Check that the stage can be reselected, and move its records to ``previous_selection/``."""
+    """Check that the (finished) stage can be reselected, and move its records to ``previous_selection/``."""
     if stage.settings.select != "best":
         raise ValueError(f"{stage_dir}: --reselect needs select: best in the config (it has {stage.settings.select!r})")
-    if not (stage_dir / "DONE").is_file():
-        raise ValueError(f"{stage_dir}: not finished (no DONE): run the stage instead")
     if not step_checkpoints(stage_dir):
         raise ValueError(f"{stage_dir}: no checkpoints/step_* kept, nothing to choose from")
     before = yaml.safe_load((stage_dir / "stage.yaml").read_text())
