@@ -8,8 +8,8 @@ base stage starts from scratch with the baseline reward; the redundancy, smoothi
 obstacle stages are the first to weight ``joint_limits``, ``smoothness`` and train on
 ``PandaGraspObstacles``. Sibling runs under ``--runs-root`` (default: RUN_DIR's parent) whose
 names contain ``offset10``, ``offset20``, ``moving``, ``one_shot`` and ``sac`` feed Table 3,
-the one-shot comparison and the PPO/SAC overlays (with the PPO run that learned the SAC run's task,
-``report_algorithms``). Anything missing is listed as missing:
+the one-shot comparison (every ``one_shot`` run, ``report_one_shot``) and the PPO/SAC overlays (with the
+PPO run that learned the SAC run's task, ``report_algorithms``). Anything missing is listed as missing:
 no number is ever filled in.
 """
 
@@ -34,6 +34,7 @@ from rs_panda_grasp.report_figures import (
     plot_traces,
 )
 from rs_panda_grasp.report_algorithms import ppo_against_sac
+from rs_panda_grasp.report_one_shot import Scene, one_shot_section
 from rs_panda_grasp.report_cells import REPORT_SEED, forget_evaluations
 from rs_panda_grasp.report_cells import evaluate_cell as _eval
 from rs_panda_grasp.report_cells import on_distribution as _on
@@ -71,6 +72,8 @@ class _Context:
     missing: list[str]
     obstacle_options: dict[str, Any] = field(default_factory=dict)
     obstacle_tuned: dict | None = None
+    obstacle_any_options: dict[str, Any] = field(default_factory=dict)
+    obstacle_any_tuned: dict | None = None
 
 
 def _table1(c: _Context) -> None:
@@ -243,6 +246,7 @@ def _obstacles(c: _Context) -> None:
             lines += [f"Beyond the paper: any of the four objects on R with the two cylinders around it (PandaGraspAnyObjectObstacles), "
                       f"{episodes} episodes, {seeds}.", "",
                       *_collision_table(a_base, a_tuned), ""]
+        c.obstacle_any_options, c.obstacle_any_tuned = a_opts, a_tuned
     else:
         missing.append("obstacle comparison (base and obstacles stages)")
         lines += ["missing: needs finished base and obstacles stages", ""]
@@ -273,29 +277,12 @@ def _ppo_sac(c: _Context) -> None:
 
 
 def _one_shot(c: _Context) -> None:
-    """One-shot."""
-    run, run_dir, root, fig_dir, episodes, workers = c.run, c.run_dir, c.root, c.fig_dir, c.episodes, c.workers
-    lines, missing = c.lines, c.missing
-    o_opts, o_tuned = c.obstacle_options, c.obstacle_tuned
-    lines += ["## One-shot training with all penalties (Section 5.3)", ""]
-    one = sibling(root, "one_shot", run_dir)
-    if one and one.stages:
-        r_one = _eval(one.stages[-1], "PandaGraspObstacles", o_opts, episodes, workers)
-        r_cur = o_tuned
-        if plot_curves({f"{one.name} (one-shot)": one.stages[-1].curve(), **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
-            lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
-        lines += [f"Obstacle scene with 2% joint noise, {episodes} episodes, {c.seeds}; the one-shot run trains every penalty from the start "
-                  "with the curriculum's total budget.", "",
-                  "| policy | success | episodes with collision | steps with a joint in the 15% band | mean abs(qddot) | torque smoothness |",
-                  "|---|---|---|---|---|---|"]
-        for label, r in ((f"one-shot (`{one.name}`)", r_one), ("curriculum's final stage", r_cur)):
-            if r:
-                lines.append(f"| {label} | {_pct(r)} | {r['episodes_with_collision']}/{r['episodes']} | {r['joint_limit_step_percent']:.1f}% | "
-                             f"{r['mean_abs_qacc']:.3f} | {r['torque_smoothness']:.4f} |")
-        lines += ["", "Paper: one-shot fails to lift after 11.5M steps.", ""]
-    else:
-        missing.append(f"one-shot run (*one_shot*) under {root}")
-        lines += ["missing", ""]
+    """Section 5.3: every one-shot sibling on the paper's obstacle scene and on any object on R with the cylinders."""
+    scenes = [Scene("Obstacle scene with 2% joint noise", "PandaGraspObstacles", c.obstacle_options, c.obstacle_tuned)]
+    if c.obstacle_any_options:
+        scenes.append(Scene("Any of the four objects on R with the two cylinders around it", "PandaGraspAnyObjectObstacles",
+                            c.obstacle_any_options, c.obstacle_any_tuned))
+    one_shot_section(c.root, c.run, c.roles.get("obstacles"), scenes, c.fig_dir, c.episodes, c.workers, c.seeds, c.lines, c.missing)
 
 
 def _penalty_weights(c: _Context) -> None:

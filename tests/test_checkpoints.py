@@ -156,11 +156,22 @@ def test_report_compares_a_one_shot_sibling_and_plots_penalty_weights(mini_runs,
     runs = tmp_path / "runs"
     shutil.copytree(mini_runs, runs)
     shutil.copytree(runs / "mini" / "obstacles", runs / "mini_one_shot" / "all_penalties")
+    shutil.copytree(runs / "mini" / "base", runs / "mini_one_shot_randomised" / "all_penalties")
+    shutil.copytree(runs / "mini" / "obstacles", runs / "other_one_shot" / "all_penalties")  # not this run's: left out
     shutil.copytree(runs / "mini" / "redundancy", runs / "recommended_weights" / "joint_limits_4")
     text = build_report(runs / "mini", episodes=1, workers=1).read_text()
-    one_shot = next(line for line in text.splitlines() if line.startswith("| one-shot (`mini_one_shot`) |"))
-    assert one_shot.count("|") == 7 and "/1 |" in one_shot  # success, collision episodes of 1, band, qacc, smoothness
-    assert any(line.startswith("| curriculum's final stage |") for line in text.splitlines())
+    section = text[text.index("## One-shot"):text.index("## Penalty weights")]
+    # every one-shot run of this run, on the paper's scene and on any object on R with the cylinders
+    for name, trained_on in (("mini_one_shot", "`PandaGraspObstacles`, fixed object spot, 0% joint noise; 80 steps"),
+                             ("mini_one_shot_randomised", "`PandaGraspCube`, fixed object spot, 0% joint noise; 160 steps")):
+        rows = [line for line in section.splitlines() if line.startswith(f"| one-shot (`{name}`) |")]
+        assert len(rows) == 2, name
+        for row in rows:  # trained on, success, collision episodes of 1, band, qacc, smoothness
+            assert row.count("|") == 8 and "/1 |" in row and f"| {trained_on} |" in row and "missing" not in row
+    assert "other_one_shot" not in section
+    assert sum(line.startswith("| curriculum's final stage | `PandaGraspObstacles`") for line in section.splitlines()) == 2
+    assert "Obstacle scene with 2% joint noise, 1 episodes" in section
+    assert "Any of the four objects on R with the two cylinders around it, 1 episodes" in section
     assert "| joint_limits | weight 4 |" in text
     assert iio.imread(runs / "mini" / "report" / "penalty_weights.png").std() > 1
     missing = json.loads((runs / "mini" / "report" / "missing.json").read_text())
