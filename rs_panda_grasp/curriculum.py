@@ -172,13 +172,13 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
     fig.savefig(stage_dir / "curve.png", dpi=100)
     plt.close(fig)
     written.append(f"wrote {stage_dir / 'curve.png'}")
-    from rs_panda_grasp.policies import CheckpointPolicy
+    from rs_panda_grasp.policies import HELD_OUT_SEED, CheckpointPolicy
     from rs_panda_grasp.video import record
 
     policy = CheckpointPolicy(stage_dir / "final")
     options = policy.env_options
     try:
-        video = record(policy.env_name, policy, stage_dir / "video.mp4", options, width=480, height=360, frame_skip=6, seed=424_242)
+        video = record(policy.env_name, policy, stage_dir / "video.mp4", options, width=480, height=360, frame_skip=6, seed=HELD_OUT_SEED)
         written.append(f"wrote {stage_dir / 'video.mp4'} ({video['frames']} frames of one evaluation episode)")
     except RuntimeError as exc:  # no GL: say how to get it, keep the rest
         written.append(f"no video: {str(exc).splitlines()[0]}")

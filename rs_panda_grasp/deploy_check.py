@@ -222,11 +222,11 @@ def format_result(result: dict[str, Any]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.files import atomic_write_json
-    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
+    from rs_panda_grasp.policies import HELD_OUT_SEED, add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.deploy_check", description="Check a policy's commands against Franka's limits at 1 kHz.")
     parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
-    add_rollout_arguments(parser, episodes=20, seed=424242)
+    add_rollout_arguments(parser, episodes=20, seed=HELD_OUT_SEED)
     parser.add_argument("--rate-limit", action="store_true", help="apply a libfranka-style rate limiter to the 1 kHz references")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     args = parser.parse_args(argv)

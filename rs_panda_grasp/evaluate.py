@@ -1,7 +1,7 @@
 """Evaluate a policy the way the paper reports it, episodes spread over processes.
 
     python -m rs_panda_grasp.evaluate CHECKPOINT [--env NAME] [--env-option key=value ...]
-        [--episodes 100] [--seed 0] [--workers 2] [--json out.json] [--trace trace.npz] [--perturb key=value ...]
+        [--episodes 100] [--seed 424242] [--workers 2] [--json out.json] [--trace trace.npz] [--perturb key=value ...]
 
 CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one of ``scripted``,
 ``random``, ``zero``, ``limit_exit`` (the joint-limit floor the starts set). The deterministic policy runs with its
@@ -41,6 +41,7 @@ import numpy as np
 
 from rs_panda_grasp import rollout
 from rs_panda_grasp.evaluate_format import format_result
+from rs_panda_grasp.policies import HELD_OUT_SEED
 from rs_panda_grasp.rewards import inside_band
 from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
 
@@ -312,7 +313,7 @@ def evaluate(
     env_name: str | None = None,
     env_options: dict | None = None,
     episodes: int = 100,
-    seed: int = 0,
+    seed: int = HELD_OUT_SEED,
     workers: int | None = None,
     trace: bool = False,
     perturbations: dict | None = None,
@@ -370,7 +371,7 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.evaluate", description="Evaluate a policy.")
     parser.add_argument("checkpoint", help="checkpoint path, exported .onnx/.pt, or scripted / teacher[:key=value,...] / random / zero / limit_exit")
-    add_rollout_arguments(parser, episodes=100, seed=0)
+    add_rollout_arguments(parser, episodes=100, seed=HELD_OUT_SEED)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("--trace", help="also save joint velocities and torques of the first episode (.npz)")

@@ -25,8 +25,13 @@ from rs_panda_grasp.tasks.state import (
 )
 
 BUILTIN = ("scripted", "teacher", "random", "zero", "limit_exit")
+#: Where evaluation outside training starts by default (episode i has seed HELD_OUT_SEED + i): evaluate, stress,
+#: envelope, deploy_check, video and the report. Training draws none of these: a stage seeded s seeds its envs
+#: s + 0..n_envs-1 (so seed 3 is env 3's first training start), its own evaluation and checkpoint selection
+#: s + 10,000 and s + 20,000, DAgger 1,000,000 and up.
+HELD_OUT_SEED = 424_242
 __all__ = [
-    "BUILTIN", "CheckpointPolicy", "LimitExitPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "TeacherPolicy", "ZeroPolicy",
+    "BUILTIN", "HELD_OUT_SEED", "CheckpointPolicy", "LimitExitPolicy", "Policy", "RandomPolicy", "ScriptedPolicy", "TeacherPolicy", "ZeroPolicy",
     "load", "parse_teacher_spec",
 ]
 
@@ -237,5 +242,5 @@ def add_rollout_arguments(parser: Any, episodes: int, seed: int) -> None:
     parser.add_argument("--env", help="task name (default: the policy's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
     parser.add_argument("--episodes", type=int, default=episodes)
-    parser.add_argument("--seed", type=int, default=seed, help=f"episode i has seed SEED + i (default {seed})")
+    parser.add_argument("--seed", type=int, default=seed, help=f"episode i has seed SEED + i (default {seed}{', held out of training' if seed == HELD_OUT_SEED else ''})")
     parser.add_argument("--json", help="also write the result here")

@@ -6,11 +6,11 @@ import json
 from typing import Any
 
 from rs_panda_grasp.evaluate_format import format_percent
+from rs_panda_grasp.policies import HELD_OUT_SEED
 from rs_panda_grasp.report_runs import Stage
 
-#: Evaluation seeds start here: training draws its episodes from seeds 0-15 (one stream per env),
-#: DAgger from 1,000,000+ and checkpoint selection from stage seed + 20,000.
-REPORT_SEED = 424_242
+#: Evaluation seeds start here, as every evaluation command's do (none of them a training seed).
+REPORT_SEED = HELD_OUT_SEED
 #: Options that describe the training distribution, replaced by each cell's own distribution.
 DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
 

@@ -85,11 +85,11 @@ def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
+    from rs_panda_grasp.policies import HELD_OUT_SEED, add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.stress", description=__doc__.splitlines()[0])
     parser.add_argument("policy", help="checkpoint path, exported .onnx/.pt, or a built-in policy (as evaluate)")
-    add_rollout_arguments(parser, episodes=200, seed=424242)
+    add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="NAME",
                         help=f"which conditions (default all): {', '.join(CONDITIONS)}")

@@ -2,7 +2,7 @@
 
     python -m rs_panda_grasp.video CHECKPOINT --env PandaGraspCube -o out.mp4
         [--env-option key=value ...] [--episodes 1] [--camera frontview]
-        [--width 640] [--height 480] [--fps 25] [--frame-skip 10] [--seed 0] [--no-caption] [--viewer]
+        [--width 640] [--height 480] [--fps 25] [--frame-skip 10] [--seed 424242] [--no-caption] [--viewer]
 
 CHECKPOINT is a training checkpoint (stage dir, ``final/``, ``step_N/`` or model.zip) or one
 of ``scripted``, ``random``, ``zero``. With ``--env`` omitted, a checkpoint's own training
@@ -26,7 +26,7 @@ import numpy as np
 import rs_panda_grasp  # noqa: F401  (chooses MUJOCO_GL, registers tasks)
 from rs_panda_grasp.files import atomic_file
 from rs_panda_grasp.gym_env import make_task
-from rs_panda_grasp.policies import Policy, load, parse_env_options
+from rs_panda_grasp.policies import HELD_OUT_SEED, Policy, load, parse_env_options
 from rs_panda_grasp.rendering import render_error_hint
 from rs_panda_grasp.rollout import Step, run_episode
 
@@ -69,7 +69,7 @@ def record(
     height: int = 480,
     fps: int = 25,
     frame_skip: int = 10,
-    seed: int = 0,
+    seed: int = HELD_OUT_SEED,
     show_caption: bool = True,
     max_steps: int | None = None,
 ) -> dict:
@@ -159,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--height", type=int, default=480)
     parser.add_argument("--fps", type=int, default=25)
     parser.add_argument("--frame-skip", type=int, default=10, help="keep every N-th policy step (250 Hz)")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=HELD_OUT_SEED, help=f"episode i has seed SEED + i (default {HELD_OUT_SEED}, held out of training)")
     parser.add_argument("--no-caption", action="store_true")
     parser.add_argument("--viewer", action="store_true", help="on-screen robosuite viewer instead of a file")
     args = parser.parse_args(argv)

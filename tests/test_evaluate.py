@@ -8,6 +8,7 @@ import pytest
 from rs_panda_grasp.evaluate import evaluate, main, summarise, wilson_interval
 from rs_panda_grasp.evaluate_format import format_percent
 from rs_panda_grasp.gym_env import make_task
+from rs_panda_grasp.policies import HELD_OUT_SEED
 from rs_panda_grasp.scripted import nominal_hand_rotation
 
 
@@ -38,7 +39,8 @@ def test_scripted_and_zero_policies_score_as_expected(tmp_path):
     assert len(result["joint_limit_step_percent_per_joint"]) == 7
     assert result["mean_abs_qacc"] > 0 and result["torque_smoothness"] > 0
     assert result["collision_steps"] == 0
-    assert [e["seed"] for e in result["per_episode"]] == [0, 1]
+    # by default episodes start at the held-out seed, not at 0..n_envs-1, where training's envs start
+    assert [e["seed"] for e in result["per_episode"]] == [HELD_OUT_SEED, HELD_OUT_SEED + 1]
     assert main(["zero", "--episodes", "1", "--json", str(out), "--env-option", "horizon=50"]) == 0
     zero = json.loads(out.read_text())
     assert zero["success_rate"] == 0.0 and zero["time_to_first_lift_mean_s"] is None
