@@ -40,8 +40,18 @@ def one_shot_runs(root: pathlib.Path, exclude: pathlib.Path) -> list[Run]:
     return [run for run in runs if run.stages]
 
 
-def trained_on(stage: Stage) -> str:
-    """The stage's training distribution in a few words: its scene, object positions, joint noise and object mix."""
+def training_budget(stages: list[Stage]) -> str:
+    """What the stages cost together: their PPO steps and the DAgger episodes before them (the budget compared)."""
+    ppo = sum(int(float(s.config.get("timesteps", 0))) for s in stages)
+    dagger = sum(int((s.config.get("pretrain") or {}).get("rounds", 0)) * int((s.config.get("pretrain") or {}).get("episodes_per_round", 0))
+                 for s in stages)
+    where = f"{len(stages)} stages, " if len(stages) > 1 else ""
+    return f"{where}{ppo:,} PPO steps after {dagger:,} DAgger episodes"
+
+
+def trained_on(stage: Stage, chain: list[Stage] | None = None) -> str:
+    """The stage's training distribution in a few words (scene, object positions, joint noise, object mix), then
+    the budget of ``chain`` (default: the stage alone)."""
     options = stage.config.get("env_options") or {}
     xy = options.get("object_xy_range") or [0.0, 0.0]
     parts = [f"`{stage.env}`"]
@@ -51,11 +61,11 @@ def trained_on(stage: Stage) -> str:
         parts.append("objects " + ", ".join(str(o) for o in options["objects"]))
     if "obstacle_probability" in options:
         parts.append(f"cylinders in {100 * float(options['obstacle_probability']):.0f}% of episodes")
-    return ", ".join(parts) + f"; {int(float(stage.config.get('timesteps', 0))):,} steps"
+    return ", ".join(parts) + "; " + training_budget(chain or [stage])
 
 
-def _row(label: str, stage: Stage | None, result: dict | None) -> str:
-    where = trained_on(stage) if stage is not None else "-"
+def _row(label: str, stage: Stage | None, result: dict | None, chain: list[Stage] | None = None) -> str:
+    where = trained_on(stage, chain) if stage is not None else "-"
     if result is None:
         return f"| {label} | {where} | missing | missing | missing | missing | missing |"
     return (f"| {label} | {where} | {percent(result)} | {result['episodes_with_collision']}/{result['episodes']} | "
@@ -74,14 +84,15 @@ def one_shot_section(root: pathlib.Path, run: Run, final_stage: Stage | None, sc
     curves = {f"{one.name} (one-shot)": one.stages[-1].curve() for one in runs}
     if plot_curves({**curves, **chained_curves(run)}, fig_dir / "one_shot.png", "steps"):
         lines += ["![one-shot vs curriculum](report/one_shot.png)", ""]
-    lines += ["A one-shot run trains every penalty from the start with the curriculum's total budget; "
-              "each is scored where it trained and where it did not.", ""]
+    lines += ["A one-shot run trains every penalty from the start with about the curriculum's total budget; each is "
+              "scored where it trained and where it did not. The curriculum's row names its final stage's distribution "
+              "and the whole chain's budget.", ""]
     for scene in scenes:
         lines += [f"{scene.title}, {episodes} episodes, {seeds}.", "",
                   "| policy | trained on | success | episodes with collision | steps with a joint in the 15% band "
                   "| mean abs(qddot) | torque smoothness |",
                   "|---|---|---|---|---|---|---|",
-                  _row("curriculum's final stage", final_stage, scene.curriculum)]
+                  _row("curriculum's final stage", final_stage, scene.curriculum, run.stages)]
         for one in runs:
             stage = one.stages[-1]
             lines.append(_row(f"one-shot (`{one.name}`)", stage, evaluate_cell(stage, scene.env, scene.options, episodes, workers)))

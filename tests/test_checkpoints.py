@@ -162,14 +162,15 @@ def test_report_compares_a_one_shot_sibling_and_plots_penalty_weights(mini_runs,
     text = build_report(runs / "mini", episodes=1, workers=1).read_text()
     section = text[text.index("## One-shot"):text.index("## Penalty weights")]
     # every one-shot run of this run, on the paper's scene and on any object on R with the cylinders
-    for name, trained_on in (("mini_one_shot", "`PandaGraspObstacles`, fixed object spot, 0% joint noise; 80 steps"),
-                             ("mini_one_shot_randomised", "`PandaGraspCube`, fixed object spot, 0% joint noise; 160 steps")):
+    for name, trained_on in (("mini_one_shot", "`PandaGraspObstacles`, fixed object spot, 0% joint noise; 80 PPO steps after 0 DAgger episodes"),
+                             ("mini_one_shot_randomised", "`PandaGraspCube`, fixed object spot, 0% joint noise; 160 PPO steps after 0 DAgger episodes")):
         rows = [line for line in section.splitlines() if line.startswith(f"| one-shot (`{name}`) |")]
         assert len(rows) == 2, name
         for row in rows:  # trained on, success, collision episodes of 1, band, qacc, smoothness
             assert row.count("|") == 8 and "/1 |" in row and f"| {trained_on} |" in row and "missing" not in row
     assert "other_one_shot" not in section
-    assert sum(line.startswith("| curriculum's final stage | `PandaGraspObstacles`") for line in section.splitlines()) == 2
+    chain = "| curriculum's final stage | `PandaGraspObstacles`, fixed object spot, 0% joint noise; 4 stages, 400 PPO steps after 0 DAgger episodes |"
+    assert sum(line.startswith(chain) for line in section.splitlines()) == 2
     assert "Obstacle scene with 2% joint noise, 1 episodes" in section
     assert "Any of the four objects on R with the two cylinders around it, 1 episodes" in section
     assert "| joint_limits | weight 4 |" in text
