@@ -95,6 +95,17 @@ def test_ppo_rollout_is_three_episodes_and_60_minibatch_updates():
         (with_stage(scripted_start_final=1.5), "stages[1].scripted_start_final", "a probability in [0, 1]"),
         (with_stage(pretrain={"rounds": 1, "teacher": {"max_speed": -0.25}}), "stages[1].pretrain.teacher", "max_speed must be > 0"),
         (with_stage(pretrain={"rounds": 1, "teacher": {"far_speed_gain": -1.5}}), "stages[1].pretrain.teacher", "far_speed_gain must be >= 0"),
+        (with_stage(env_options={"horizon": 0}), "stages[1].env_options", "horizon must be a whole number of policy steps >= 1"),
+        (with_stage(env_options={"control_freq": 0}), "stages[1].env_options", "control_freq must be a positive number"),
+        (with_stage(device="gpu9"), "stages[1].device", "a torch device"),
+        (with_stage(ppo={"gamma": 1.5}), "stages[1].ppo.gamma", "a number in [0, 1]"),
+        # a fault in defaults that a stage inherits unchanged is named as the defaults'
+        ({**GOOD, "defaults": {**GOOD["defaults"], "env_options": {"horizn": 50}}}, "defaults.env_options", "'horizn'"),
+        ({**GOOD, "defaults": {**GOOD["defaults"], "env_options": {"reward": {"lift_heigth": 1.0}}}}, "defaults.env_options", "lift_heigth"),
+        ({**GOOD, "defaults": {**GOOD["defaults"], "env": "PandaGraspTeapot"}}, "defaults.env", "unknown env 'PandaGraspTeapot'"),
+        ({**GOOD, "defaults": {**GOOD["defaults"], "env_options": {"horizon": 50, "joint_noise": 0.01}},
+          "stages": [GOOD["stages"][0], {**GOOD["stages"][1], "env_options": {"joint_noise": 0.9}}]},
+         "stages[1].env_options", "joint_noise must be"),
     ],
 )
 def test_bad_config_is_one_line_exit_2_nothing_written(tmp_path, capsys, config, key, problem):

@@ -57,6 +57,13 @@ def test_joint_noise_is_a_fraction_of_each_joints_range(make_env):
         (dict(joint_noise=0.7), "joint_noise must be a fraction"),
         (dict(joint_noise=True), "joint_noise"),
         (dict(object_xy=(0.0, 0.0, 0.0)), "object_xy must be two"),
+        (dict(horizon=0), "horizon must be a whole number of policy steps >= 1, got 0"),
+        (dict(horizon=-10), "horizon must be"),
+        (dict(horizon="100"), "horizon must be .* got '100'"),
+        (dict(horizon=True), "horizon must be"),
+        (dict(horizon=2.5), "horizon must be"),
+        (dict(control_freq=0), "control_freq must be a positive number .* got 0"),
+        (dict(control_freq=float("inf")), "control_freq must be"),
     ],
 )
 def test_variation_options_are_validated(options, match):

@@ -182,7 +182,14 @@ class TaskOptions:
         self.observe_object_orientation = bool(self.observe_object_orientation)
         self.terminate_on_success = bool(self.terminate_on_success)
         self.lean_step = bool(self.lean_step)
-        dt, freq = self.physics_timestep, self.control_freq
+        horizon = self.horizon
+        if isinstance(horizon, (bool, np.bool_)) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
+            raise ValueError(f"horizon must be a whole number of policy steps >= 1, got {horizon!r}")
+        self.horizon = int(horizon)
+        freq = self.control_freq
+        if isinstance(freq, (bool, np.bool_)) or not isinstance(freq, (int, float)) or not (math.isfinite(freq) and freq > 0):
+            raise ValueError(f"control_freq must be a positive number of policy steps a second (Hz), got {freq!r}")
+        dt = self.physics_timestep
         substeps = (1.0 / freq) / dt if dt > 0 else 0.0
         if not (isinstance(dt, (int, float)) and dt > 0 and abs(substeps - round(substeps)) < 1e-9 and round(substeps) >= 1):
             raise ValueError(

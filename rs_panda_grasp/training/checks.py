@@ -44,6 +44,19 @@ def boolean(v: Any) -> str | None:
     return None if isinstance(v, bool) else "true or false"
 
 
+def fraction(v: Any) -> str | None:
+    """A discount or averaging weight: in [0, 1]."""
+    return None if is_number(v) and 0.0 <= v <= 1.0 else "a number in [0, 1]"
+
+
+#: Torch devices SB3 accepts by name ("auto": CUDA when there is one).
+TORCH_DEVICE = re.compile(r"auto|cpu|mps|cuda(:\d+)?")
+
+
+def torch_device(v: Any) -> str | None:
+    return None if isinstance(v, str) and TORCH_DEVICE.fullmatch(v) else "a torch device: auto, cpu, cuda, cuda:N or mps"
+
+
 def choice(options: tuple[str, ...]) -> Check:
     return lambda v: None if v in options else f"one of {', '.join(options)}"
 

@@ -234,14 +234,21 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
     tasks = _registered_tasks() if check_envs else {}
     checked_envs: set[str] = set()
 
-    def check_task(prefix: str, env: str, options: Mapping[str, Any]) -> None:
-        """``prefix``env is a registered task that builds with these options (each pair built once)."""
+    def check_task(prefix: str, env: str, options: Mapping[str, Any], stage_raw: Mapping[str, Any] | None = None) -> None:
+        """``prefix``env is a registered task that builds with these options (each pair built once). A fault
+        the stage (``stage_raw``) inherits from ``defaults`` unchanged is reported as the defaults'."""
+        own = stage_raw if stage_raw is not None else {}
         if env not in tasks:
-            fail(f"{prefix}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}")
+            where = "defaults." if stage_raw is not None and "env" not in own and "env" in defaults else prefix
+            fail(f"{where}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}")
         key = repr((env, sorted(options.items(), key=lambda kv: kv[0])))
         if key not in checked_envs:
             problem = check_env_options(env, options)
             if problem:
+                if stage_raw is not None and defaults.get("env_options") and "env" not in own:
+                    alone = _resolve(defaults, {}, "defaults", fail)
+                    if check_env_options(alone["env"], alone["env_options"]) == problem:
+                        prefix = "defaults."
                 fail(f"{prefix}env_options", problem)
             checked_envs.add(key)
 
@@ -262,7 +269,7 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
         if cfg["timesteps"] is None:
             fail(f"{where}.timesteps", "missing")
         if check_envs:
-            check_task(f"{where}.", cfg["env"], cfg["env_options"])
+            check_task(f"{where}.", cfg["env"], cfg["env_options"], stage_raw)
         if cfg["selection"] != SELECTION_DEFAULTS and cfg["select"] != "best":
             fail(f"{where}.selection", f"used only with select: best (this stage selects {cfg['select']!r})")
         if check_envs and cfg["selection"] != SELECTION_DEFAULTS:
