@@ -14,13 +14,14 @@ skipped, the unfinished stage resumes from its latest checkpoint. A stage folder
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
-from rs_panda_grasp.files import FolderBusy
+from rs_panda_grasp.files import FolderBusy, output_folder
 from rs_panda_grasp.training.config import (
     CONFIGS_DIR,
     SELECTION_KEYS,
@@ -219,11 +220,16 @@ def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) ->
     return Curriculum(path=cur.path, run=run, stages=stages)
 
 
+def _plain(text: str) -> str:
+    """A docstring paragraph for --help: reST roles and double backquotes dropped."""
+    return re.sub(r":\w+:`([^`]+)`", r"\1", text).replace("``", "")
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.curriculum", description=__doc__.split("\n\n")[1])
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.curriculum", description=_plain(__doc__.split("\n\n")[1]))
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("config", nargs="?", help="curriculum YAML (see configs/)")
-    parser.add_argument("--runs-dir", default="runs", type=Path, help="where runs/<run>/<stage>/ go (default: runs)")
+    parser.add_argument("--runs-dir", default="runs", type=output_folder, help="where runs/<run>/<stage>/ go (default: runs)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--check", action="store_true", help="validate the config (building each env once) and exit")
     parser.add_argument("--seed", type=int, default=None, help="train every stage with this seed instead; output goes to runs/<run>/seed_<k>/")

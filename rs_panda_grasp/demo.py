@@ -15,8 +15,9 @@ import sys
 import numpy as np
 
 import rs_panda_grasp  # noqa: F401
+from rs_panda_grasp.files import output_file
 from rs_panda_grasp.gym_env import make_task
-from rs_panda_grasp.policies import load, parse_env_options
+from rs_panda_grasp.policies import load, parse_env_options, seed_argument
 from rs_panda_grasp.rewards import TERM_NAMES
 from rs_panda_grasp.rollout import Step, run_episode
 
@@ -47,12 +48,12 @@ def rollout_table(env_name: str, policy_spec: str, env_options: dict, every: int
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.demo", description=__doc__.split("\n")[0])
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--env", default="PandaGraspCube")
-    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE")
+    parser.add_argument("--env", default="PandaGraspCube", help="task name (default: PandaGraspCube)")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable (YAML value)")
     parser.add_argument("--policy", default="scripted", help="scripted, random, zero, limit_exit or a checkpoint path")
     parser.add_argument("--every", type=int, default=50, help="print the terms every N steps")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("-o", "--output", help="video path (default runs/demo/<env>.mp4)")
+    parser.add_argument("--seed", type=seed_argument, default=0, help="the episode's seed (default 0; the nominal task draws nothing from it)")
+    parser.add_argument("-o", "--output", type=output_file, help="video path (default runs/demo/<env>.mp4)")
     parser.add_argument("--no-video", action="store_true")
     args = parser.parse_args(argv)
     try:

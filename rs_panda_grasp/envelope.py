@@ -231,23 +231,22 @@ def summary(key: str, values: list[Any], results: dict[str, dict[str, dict]], tr
 
 
 def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.files import output_folder
     from rs_panda_grasp.policies import HELD_OUT_SEED, add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.envelope", description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="+", metavar="POLICY", help="checkpoints or built-in policies (as evaluate)")
     parser.add_argument("--axis", nargs="+", required=True, metavar=("KEY", "VALUE"),
                         help="a task option or perturbation, then its values (YAML: 0.04, [0.12,0.12])")
-    add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED)
+    add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED, json_output=False)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--perturb", action="append", metavar="KEY=VALUE", help="a perturbation held at every point, repeatable")
     parser.add_argument("--threshold", type=float, default=DEFAULT_THRESHOLD, help="success rate counted as held (default 0.95)")
-    parser.add_argument("--out", type=Path, help="write each point's evaluation JSON, envelope.md and envelope.png here")
+    parser.add_argument("--out", type=output_folder, help="write each point's evaluation JSON, envelope.md and envelope.png here")
     args = parser.parse_args(argv)
     try:
         if len(args.axis) < 2:
             raise ValueError("--axis needs a key and at least one value")
-        if args.json:
-            raise ValueError("envelope writes one JSON per point: use --out DIR instead of --json")
         if not 0.0 < args.threshold <= 1.0:
             raise ValueError(f"--threshold must be in (0, 1], got {args.threshold}")
         key = args.axis[0]

@@ -365,7 +365,7 @@ def evaluate(
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.files import atomic_write_json, output_file
     from rs_panda_grasp.provenance import software_environment
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
@@ -374,7 +374,7 @@ def main(argv: list[str] | None = None) -> int:
     add_rollout_arguments(parser, episodes=100, seed=HELD_OUT_SEED)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--trace", help="also save joint velocities and torques of the first episode (.npz)")
+    parser.add_argument("--trace", type=output_file, help="also save joint velocities and torques of the first episode (.npz)")
     parser.add_argument("--perturb", action="append", metavar="KEY=VALUE",
                         help="a departure from the training cell, repeatable (rs_panda_grasp/perturbations.py): action_delay, "
                              "object_position_noise, object_position_bias, joint_velocity_noise, object_mass_scale, grasp_friction_scale")

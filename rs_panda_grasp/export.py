@@ -31,7 +31,7 @@ import numpy as np
 import torch as th
 from torch import nn
 
-from rs_panda_grasp.files import atomic_file
+from rs_panda_grasp.files import atomic_file, output_file
 from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
 
 #: File formats by suffix.
@@ -228,16 +228,25 @@ class ExportedPolicy:
         meta_path = self.path.with_name(self.path.name + ".json")
         if not meta_path.is_file():
             raise ValueError(f"{self.path}: no {meta_path.name} beside it (written by rs_panda_grasp.export)")
-        self.meta = json.loads(meta_path.read_text())
-        if fmt == "onnx":
-            import onnxruntime as ort
+        try:
+            self.meta = json.loads(meta_path.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError) as error:
+            raise ValueError(f"{meta_path}: not readable JSON ({error})") from None
+        try:
+            if fmt == "onnx":
+                import onnxruntime as ort
 
-            options = ort.SessionOptions()
-            options.intra_op_num_threads = 1
-            session = ort.InferenceSession(str(self.path), options, providers=["CPUExecutionProvider"])
+                options = ort.SessionOptions()
+                options.intra_op_num_threads = 1
+                session = ort.InferenceSession(str(self.path), options, providers=["CPUExecutionProvider"])
+            else:
+                module = th.jit.load(str(self.path))
+        except Exception as error:  # onnxruntime and torch.jit raise their own kinds for a damaged file
+            first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+            raise ValueError(f"{self.path}: cannot be loaded as an exported {fmt} policy ({first})") from error
+        if fmt == "onnx":
             self._run = lambda x: session.run(["action"], {"state": x})[0]
         else:
-            module = th.jit.load(str(self.path))
 
             def run(x: np.ndarray) -> np.ndarray:
                 with th.no_grad():
@@ -268,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.export", description="Export a trained policy (ONNX or TorchScript).")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("checkpoint", help="stage folder, final/, checkpoints/step_N/ or model.zip")
-    parser.add_argument("-o", "--output", required=True, help="policy.onnx or policy.pt (metadata goes to <output>.json)")
+    parser.add_argument("-o", "--output", required=True, type=output_file, help="policy.onnx or policy.pt (metadata goes to <output>.json)")
     args = parser.parse_args(argv)
     th.set_num_threads(1)
     try:

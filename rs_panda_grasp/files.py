@@ -9,6 +9,7 @@ temporary files as leftovers.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import fcntl
 import json
@@ -18,6 +19,38 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
+
+
+def output_problem(path: str | Path, folder: bool = False) -> str | None:
+    """Why ``path`` cannot be written as a file (``folder``: made as a folder), or None. Missing parent folders
+    are fine (they are made when written)."""
+    path = Path(path)
+    if path.exists() and path.is_dir() != folder:
+        return f"{path} is {'a file, not a folder' if folder else 'a folder, not a file'}"
+    parent = path if path.exists() and folder else path.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        return f"{path}: {parent} is a file, not a folder"
+    if not os.access(parent, os.W_OK | os.X_OK):
+        return f"{path}: {parent} is not writable"
+    return None
+
+
+def output_file(value: str) -> str:
+    """argparse ``type`` of an output file: a name that cannot be written is refused before any work (exit 2)."""
+    problem = output_problem(value)
+    if problem:
+        raise argparse.ArgumentTypeError(problem)
+    return value
+
+
+def output_folder(value: str) -> Path:
+    """argparse ``type`` of an output folder (made if missing), refused as :func:`output_file` is."""
+    problem = output_problem(value, folder=True)
+    if problem:
+        raise argparse.ArgumentTypeError(problem)
+    return Path(value)
 
 
 def atomic_file(path: str | Path, write: Callable[[Path], Any]) -> None:

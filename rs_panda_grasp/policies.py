@@ -7,6 +7,7 @@ deterministically, exactly as it would have been evaluated during training.
 
 from __future__ import annotations
 
+import argparse
 import pathlib
 from typing import Any
 
@@ -224,8 +225,16 @@ def parse_env_options(items: list[str] | None, what: str = "env option") -> dict
     for item in items or []:
         if "=" not in item:
             raise ValueError(f"{what} {item!r} must look like key=value")
-        key, value = item.split("=", 1)
-        options[key.strip()] = yaml.safe_load(value)
+        key, value = (part.strip() for part in item.split("=", 1))
+        if not key:
+            raise ValueError(f"{what} {item!r} has no key before '='")
+        if key in options:
+            raise ValueError(f"{what} {key} is given twice ({key}={yaml.safe_dump(options[key]).splitlines()[0]} and {item}): give it once")
+        try:
+            options[key] = yaml.safe_load(value)
+        except yaml.YAMLError as error:
+            reason = " ".join(str(getattr(error, "problem", None) or error).split())
+            raise ValueError(f"{what} {key}: {value!r} is not a YAML value ({reason}); e.g. 0.02, [0.08,0.08], true") from None
     return options
 
 
@@ -237,10 +246,26 @@ def check_episode_counts(episodes: int, workers: int | None = None) -> None:
         raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
 
 
-def add_rollout_arguments(parser: Any, episodes: int, seed: int) -> None:
-    """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output."""
+def seed_argument(value: str) -> int:
+    """argparse ``type`` of a seed: a whole number >= 0 (numpy's generators refuse negative seeds)."""
+    try:
+        seed = int(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {value!r}") from None
+    if seed < 0:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {seed}")
+    return seed
+
+
+def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bool = True) -> None:
+    """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output
+    (``json_output`` False: the command writes one JSON per row under its ``--out`` instead)."""
+    from rs_panda_grasp.files import output_file
+
     parser.add_argument("--env", help="task name (default: the policy's training env)")
-    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
-    parser.add_argument("--episodes", type=int, default=episodes)
-    parser.add_argument("--seed", type=int, default=seed, help=f"episode i has seed SEED + i (default {seed}{', held out of training' if seed == HELD_OUT_SEED else ''})")
-    parser.add_argument("--json", help="also write the result here")
+    parser.add_argument("--env-option", action="append", metavar="KEY=VALUE",
+                        help="task option, repeatable (docs/tasks.md); the value is YAML: 0.02, [0.08,0.08], true")
+    parser.add_argument("--episodes", type=int, default=episodes, help=f"deterministic episodes (default {episodes})")
+    parser.add_argument("--seed", type=seed_argument, default=seed, help=f"episode i has seed SEED + i (default {seed}{', held out of training' if seed == HELD_OUT_SEED else ''})")
+    if json_output:
+        parser.add_argument("--json", type=output_file, help="also write the result here (JSON)")

@@ -310,7 +310,9 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     check_episode_counts(episodes, workers)
     run_dir = pathlib.Path(run_dir)
     if not run_dir.is_dir():
-        raise FileNotFoundError(f"run directory {run_dir} does not exist")
+        raise FileNotFoundError(f"run directory {run_dir} {'is a file, not a folder' if run_dir.exists() else 'does not exist'}")
+    if runs_root is not None and not pathlib.Path(runs_root).is_dir():
+        raise FileNotFoundError(f"--runs-root {runs_root} is not a folder (the sibling runs' parent)")
     run = load_run(run_dir)
     if not run.stages:
         raise ValueError(f"{run_dir}: no stage directories (with stage.yaml) found")
@@ -344,10 +346,10 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.report", description="Write RUN_DIR/REPORT.md.")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("run_dir")
+    parser.add_argument("run_dir", help="a curriculum run folder (runs/<run>, holding its stage folders)")
     parser.add_argument("--runs-root", help="where sibling runs live (default: RUN_DIR's parent)")
-    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per table cell (paper: 10)")
-    parser.add_argument("--workers", type=int)
+    parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per table cell (default 100; paper: 10)")
+    parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     args = parser.parse_args(argv)
     try:
         path = build_report(args.run_dir, args.runs_root, args.episodes, args.workers)

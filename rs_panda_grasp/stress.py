@@ -85,22 +85,21 @@ def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.files import output_folder
     from rs_panda_grasp.policies import HELD_OUT_SEED, add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.stress", description=__doc__.splitlines()[0])
     parser.add_argument("policy", help="checkpoint path, exported .onnx/.pt, or a built-in policy (as evaluate)")
-    add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED)
+    add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED, json_output=False)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="NAME",
                         help=f"which conditions (default all): {', '.join(CONDITIONS)}")
-    parser.add_argument("--out", type=Path, help="write each condition's evaluation JSON and stress.md here")
+    parser.add_argument("--out", type=output_folder, help="write each condition's evaluation JSON and stress.md here")
     args = parser.parse_args(argv)
     unknown = [c for c in args.conditions if c not in CONDITIONS]
     try:
         if unknown:
             raise ValueError(f"unknown condition(s) {', '.join(unknown)}; valid: {', '.join(CONDITIONS)}")
-        if args.json:
-            raise ValueError("stress writes one JSON per condition: use --out DIR instead of --json")
         results = stress(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.workers,
                          args.conditions, args.out)
     except (FileNotFoundError, ValueError, TypeError) as error:

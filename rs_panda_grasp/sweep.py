@@ -31,6 +31,7 @@ from typing import Any
 
 from rs_panda_grasp.config import ConfigError, load_config
 from rs_panda_grasp.curriculum import check_existing_output, select_stages
+from rs_panda_grasp.files import output_folder
 
 USAGE_EXIT = 2
 #: Two-sided 95% Student-t quantiles by degrees of freedom (df > 30: the normal 1.96).
@@ -147,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.sweep", description="Run a curriculum for several seeds on Ray.")
     parser.add_argument("config", help="curriculum YAML")
     parser.add_argument("--seeds", type=int, nargs="+", required=True, help="training seeds, one Ray task each")
-    parser.add_argument("--runs-dir", default="runs", type=Path)
+    parser.add_argument("--runs-dir", default="runs", type=output_folder, help="where runs/<run>/seed_<k>/ go (default: runs)")
     parser.add_argument("--address", default=None, help="an existing Ray cluster (default: start a local Ray)")
     parser.add_argument("--cpus-per-trial", type=float, default=1.0, help="CPUs Ray reserves per seed (default 1)")
     parser.add_argument("--stages", nargs="+", default=None, metavar="NAME", help="only these stages")

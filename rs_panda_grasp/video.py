@@ -24,9 +24,9 @@ from typing import Any
 import numpy as np
 
 import rs_panda_grasp  # noqa: F401  (chooses MUJOCO_GL, registers tasks)
-from rs_panda_grasp.files import atomic_file
+from rs_panda_grasp.files import atomic_file, output_file
 from rs_panda_grasp.gym_env import make_task
-from rs_panda_grasp.policies import HELD_OUT_SEED, Policy, load, parse_env_options
+from rs_panda_grasp.policies import HELD_OUT_SEED, Policy, load, parse_env_options, seed_argument
 from rs_panda_grasp.rendering import render_error_hint
 from rs_panda_grasp.rollout import Step, run_episode
 
@@ -152,14 +152,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("checkpoint", help="checkpoint path, or scripted / teacher[:key=value,...] / random / zero / limit_exit")
     parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
-    parser.add_argument("-o", "--output", default="runs/videos/policy.mp4", help=".mp4 or .gif")
+    parser.add_argument("-o", "--output", default="runs/videos/policy.mp4", type=output_file, help=".mp4 or .gif (default: runs/videos/policy.mp4, under the current folder)")
     parser.add_argument("--episodes", type=int, default=1)
     parser.add_argument("--camera", default="frontview")
     parser.add_argument("--width", type=int, default=640)
     parser.add_argument("--height", type=int, default=480)
     parser.add_argument("--fps", type=int, default=25)
     parser.add_argument("--frame-skip", type=int, default=10, help="keep every N-th policy step (250 Hz)")
-    parser.add_argument("--seed", type=int, default=HELD_OUT_SEED, help=f"episode i has seed SEED + i (default {HELD_OUT_SEED}, held out of training)")
+    parser.add_argument("--seed", type=seed_argument, default=HELD_OUT_SEED, help=f"episode i has seed SEED + i (default {HELD_OUT_SEED}, held out of training)")
     parser.add_argument("--no-caption", action="store_true")
     parser.add_argument("--viewer", action="store_true", help="on-screen robosuite viewer instead of a file")
     args = parser.parse_args(argv)

@@ -15,6 +15,7 @@ from stable_baselines3 import PPO
 
 from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.evaluate import evaluate, main as evaluate_main
+from rs_panda_grasp.export import main as export_main
 from rs_panda_grasp.policies import CheckpointPolicy
 from rs_panda_grasp.report import build_report, classify, load_run
 from rs_panda_grasp.video import record
@@ -113,9 +114,31 @@ def test_mismatched_or_incomplete_checkpoints_are_clear_errors(mini_runs, tmp_pa
     assert "a stage folder without weights: no final/model.zip" in capsys.readouterr().err
 
 
-def test_report_has_tables_figures_and_lists_missing(mini_runs):
+@pytest.mark.parametrize("damage, message", [
+    ("final/vecnormalize.pkl", "final/vecnormalize.pkl: cannot be loaded as SB3 VecNormalize statistics (UnpicklingError"),
+    ("final/model.zip", "final/model.zip: cannot be loaded as a ppo model"),
+    ("stage.yaml", "stage.yaml: not readable YAML"),
+])
+def test_a_damaged_checkpoint_file_is_named_in_one_line(mini_runs, tmp_path, capsys, damage, message):
+    stage = tmp_path / "base"
+    shutil.copytree(mini_runs / "mini" / "base", stage)
+    (stage / damage).write_text("a: [\x00 not what it should be")
+    for tool in (evaluate_main, export_main):
+        argv = [str(stage), "--episodes", "1"] if tool is evaluate_main else [str(stage), "-o", str(tmp_path / "p.onnx")]
+        assert tool(argv) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and message in err, err
+    assert not (tmp_path / "p.onnx").exists()
+
+
+def test_report_has_tables_figures_and_lists_missing(mini_runs, tmp_path):
     with pytest.raises(ValueError, match="workers must be >= 1"):  # before any evaluation or figure
         build_report(mini_runs / "mini", episodes=1, workers=0)
+    with pytest.raises(FileNotFoundError, match="--runs-root .* is not a folder"):
+        build_report(mini_runs / "mini", runs_root=tmp_path / "nowhere", episodes=1, workers=1)
+    (tmp_path / "afile").write_text("")
+    with pytest.raises(FileNotFoundError, match="afile is a file, not a folder"):
+        build_report(tmp_path / "afile", episodes=1, workers=1)
     assert not (mini_runs / "mini" / "report").exists()
     run = load_run(mini_runs / "mini")
     assert set(classify(run)) == {"base", "redundancy", "smoothing", "obstacles"}

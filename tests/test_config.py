@@ -137,6 +137,30 @@ def test_invalid_yaml_and_wrong_top_level_type(tmp_path):
         load_config(write(tmp_path, "stages: [\n"))
     with pytest.raises(ConfigError, match=r"stages: expected a non-empty list"):
         load_config(write(tmp_path, {"stages": {"name": "a"}}))
+    # PyYAML would keep the last of two equal keys silently
+    with pytest.raises(ConfigError, match=r"invalid YAML: key 'timesteps' is given twice in one mapping"):
+        load_config(write(tmp_path, "stages:\n  - {name: a, timesteps: 10, timesteps: 20}\n"))
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\xff\xfe\x00stages")
+    with pytest.raises(ConfigError, match=r"binary\.yaml: \(file\): not UTF-8 text"):
+        load_config(binary)
+    with pytest.raises(ConfigError, match=r": \(file\): a folder, not a config file"):
+        load_config(tmp_path)
+
+
+def test_select_best_needs_episodes_to_score_on(tmp_path):
+    config = with_stage(select="best", eval_episodes=0)
+    with pytest.raises(ConfigError, match=r"stages\[1\]\.eval_episodes: select: best scores each checkpoint"):
+        load_config(write(tmp_path, config))
+    config["stages"][1]["selection"] = {"episodes": 5}  # its own episode count: fine
+    assert load_config(write(tmp_path, config)).stages[1].config["eval_episodes"] == 0
+
+
+def test_runs_dir_that_is_a_file_is_refused_before_anything_runs(tmp_path, capsys):
+    (tmp_path / "afile").write_text("")
+    with pytest.raises(SystemExit) as exit_:
+        main([str(write(tmp_path, GOOD)), "--runs-dir", str(tmp_path / "afile"), "--check"])
+    assert exit_.value.code == 2 and "argument --runs-dir: " in capsys.readouterr().err
 
 
 CONFIGS = REPO / "configs"

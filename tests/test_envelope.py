@@ -110,13 +110,16 @@ def test_the_command_writes_the_table_and_the_plot_and_names_bad_input(tmp_path,
     assert "- `zero` holds 95% not at the smallest value" in text
     assert (out / "envelope.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     capsys.readouterr()
-    assert E.main(["zero", "--axis", "joint_noise", "0", "--json", "x.json"]) == 2
+    for argv in (["--json", "x.json"], ["--out", str(out / "envelope.md")]):  # no --json: one JSON a point; --out a file
+        with pytest.raises(SystemExit) as exit_:
+            E.main(["zero", "--axis", "joint_noise", "0", *argv])
+        assert exit_.value.code == 2
     assert E.main(["zero", "--axis", "joint_noise", "0", "--env-option", "joint_noise=0.02"]) == 2
     assert E.main(["zero", "--axis", "joint_noise"]) == 2
     assert E.main(["zero", "--axis", "joint_noise", "0", "--threshold", "1.5"]) == 2
     assert E.main(["zero", "--axis", "joint_noise", "0", "--workers", "0"]) == 2
     errors = capsys.readouterr().err
-    assert "--json" in errors and "also fixed" in errors and "at least one value" in errors and "--threshold" in errors
+    assert "unrecognized arguments: --json" in errors and "envelope.md is a file, not a folder" in errors and "also fixed" in errors and "at least one value" in errors and "--threshold" in errors
     assert "workers must be >= 1" in errors
 
 

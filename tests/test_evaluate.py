@@ -86,6 +86,35 @@ def test_bad_checkpoint_is_a_clear_error(tmp_path, capsys):
     assert "workers must be >= 1" in capsys.readouterr().err and not (tmp_path / "w.json").exists()
 
 
+@pytest.mark.parametrize("argv, message", [
+    (["--json", "{tmp}"], "argument --json: {tmp} is a folder, not a file"),
+    (["--json", "{tmp}/afile/out.json"], "{tmp}/afile is a file, not a folder"),
+    (["--trace", "{tmp}"], "argument --trace: {tmp} is a folder, not a file"),
+    (["--seed", "-1"], "argument --seed: a seed is a whole number >= 0, got -1"),
+])
+def test_bad_arguments_are_refused_before_any_episode(tmp_path, capsys, argv, message):
+    (tmp_path / "afile").write_text("")
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    with pytest.raises(SystemExit) as exit_:  # argparse refuses it: nothing evaluated, nothing written
+        main(["zero", "--episodes", "1", *argv])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert message.replace("{tmp}", str(tmp_path)) in err.splitlines()[-1]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--env-option", "object_xy_range=[0.04"], "env option object_xy_range: '[0.04' is not a YAML value"),
+    (["--perturb", "action_delay=1", "--perturb", "action_delay=3"], "perturbation action_delay is given twice"),
+    (["--env-option", "=3"], "has no key before '='"),
+    (["--env-option", "horizon=0"], "horizon must be a whole number of policy steps >= 1, got 0"),
+    (["--env-option", "horizon=true"], "horizon must be a whole number of policy steps >= 1, got True"),
+])
+def test_bad_options_are_one_line_errors(capsys, argv, message):
+    assert main(["zero", "--episodes", "1", "--workers", "1", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("error: ") and message in err, err
+
+
 RANDOMISED = {"horizon": 40, "object_xy_range": [0.05, 0.05], "joint_noise": 0.02}
 
 
@@ -253,3 +282,15 @@ def test_a_mixed_scene_reports_each_episodes_object_and_the_successes_per_object
         assert f"  object {name:<11} 0/{row['episodes']} = 0%, never grasped {row['episodes']}" in lines
     cube = evaluate("zero", "PandaGraspCube", options, episodes=2, seed=11, workers=1)
     assert "per_object" not in cube and "object" not in cube["per_episode"][0]  # one-object tasks: nothing added
+
+
+def test_an_existing_output_file_is_overwritten_and_a_missing_folder_made(tmp_path):
+    from rs_panda_grasp.files import output_problem
+
+    (tmp_path / "old.json").write_text("{}")
+    assert output_problem(tmp_path / "old.json") is None  # results are rewritten in place (atomically)
+    assert output_problem(tmp_path / "new" / "deeper" / "out.json") is None  # made when written
+    assert output_problem(tmp_path / "new" / "runs", folder=True) is None
+    assert output_problem(tmp_path, folder=True) is None
+    assert output_problem(tmp_path / "old.json", folder=True) == f"{tmp_path / 'old.json'} is a file, not a folder"
+    assert output_problem(tmp_path / "old.json" / "x.json") == f"{tmp_path / 'old.json' / 'x.json'}: {tmp_path / 'old.json'} is a file, not a folder"

@@ -102,7 +102,10 @@ def resolve_checkpoint(path: str | Path) -> Checkpoint:
     stage_file = _stage_dir_of(directory) / "stage.yaml"
     if not stage_file.is_file():
         raise CheckpointError(f"{path}: no stage.yaml (looked for {stage_file}); cannot tell the algorithm or env")
-    stage_config = yaml.safe_load(stage_file.read_text())
+    try:
+        stage_config = yaml.safe_load(stage_file.read_text())
+    except (yaml.YAMLError, UnicodeDecodeError) as error:
+        raise CheckpointError(f"{stage_file}: not readable YAML ({_first_line(error)})") from None
     vecnormalize = directory / "vecnormalize.pkl"
     meta_file = directory / "checkpoint.json"
     meta = json.loads(meta_file.read_text()) if meta_file.is_file() else {}
@@ -129,18 +132,30 @@ def load_policy(path: str | Path, device: str = "cpu") -> tuple[Any, Any, dict[s
     algo = ckpt.stage_config.get("algo")
     if algo not in ALGORITHMS:
         raise CheckpointError(f"{path}: stage.yaml names unknown algo {algo!r}")
-    if algo == "sac" and (ckpt.stage_config.get("sac") or {}).get("backend", "sb3") == "sbx":
-        from rs_panda_grasp.training.sac_sbx import load_sbx
+    try:
+        if algo == "sac" and (ckpt.stage_config.get("sac") or {}).get("backend", "sb3") == "sbx":
+            from rs_panda_grasp.training.sac_sbx import load_sbx
 
-        model = load_sbx(ckpt.model_path)  # JAX picks its own device
-    else:
-        model = algorithm_class(algo).load(str(ckpt.model_path), device=device)
+            model = load_sbx(ckpt.model_path)  # JAX picks its own device
+        else:
+            model = algorithm_class(algo).load(str(ckpt.model_path), device=device)
+    except Exception as error:  # SB3 and zipfile raise many kinds for a truncated or foreign file
+        raise CheckpointError(f"{ckpt.model_path}: cannot be loaded as a {algo} model ({_first_line(error)})") from error
     vecnorm = None
     if ckpt.vecnormalize_path is not None:
-        with open(ckpt.vecnormalize_path, "rb") as fh:
-            vecnorm = pickle.load(fh)
-        vecnorm.training = False
+        try:
+            with open(ckpt.vecnormalize_path, "rb") as fh:
+                vecnorm = pickle.load(fh)
+            vecnorm.training = False
+        except Exception as error:  # unpickling a damaged file fails in many ways
+            raise CheckpointError(f"{ckpt.vecnormalize_path}: cannot be loaded as SB3 VecNormalize statistics "
+                                  f"({_first_line(error)})") from error
     return model, vecnorm, ckpt.stage_config
+
+
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__
 
 
 def save_checkpoint(model: Any, vecnorm: Any, directory: Path, wall_seconds: float, replay_buffer: bool) -> None:

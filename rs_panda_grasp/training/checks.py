@@ -7,6 +7,8 @@ import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import yaml
+
 Check = Callable[[Any], "str | None"]
 
 
@@ -121,9 +123,9 @@ def teacher(v: Any) -> str | None:
         default = getattr(ScriptedGrasp, key)
         if isinstance(default, bool):
             if not isinstance(value, bool):
-                return f"true or false for teacher.{key}"
+                return f"true or false for teacher.{key} (got {value!r})"
         elif not is_number(value):
-            return f"a number for teacher.{key}"
+            return f"a number for teacher.{key} (got {value!r})"
     try:
         ScriptedGrasp(**v)
     except ValueError as error:  # a value out of range, named by ScriptedGrasp.option_problem
@@ -139,4 +141,20 @@ def type_problem(value: Any, check: Check) -> str | None:
     hint = ""
     if isinstance(value, str) and re.fullmatch(r"[-+]?[0-9]+[eE][-+]?[0-9]+", value):
         hint = f" (YAML reads {value} as a string; write it with a dot, e.g. {value.replace('e', '.0e', 1)})"
+    if isinstance(value, Mapping) and "(got " in problem:  # the problem names the entry: not the whole mapping again
+        return f"expected {problem}"
     return f"expected {problem}, got {type(value).__name__} {value!r}{hint}"
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping (PyYAML keeps the last silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: set = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"key {key!r} is given twice in one mapping",
+                                                        key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)

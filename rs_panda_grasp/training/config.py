@@ -207,10 +207,14 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
     def fail(key: str, problem: str) -> None:
         raise ConfigError(f"{path}: {key}: {problem}")
 
+    if path.is_dir():
+        fail("(file)", "a folder, not a config file")
     if not path.is_file():
         fail("(file)", "no such config file")
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(encoding="utf-8"), Loader=C.UniqueKeyLoader)
+    except UnicodeDecodeError as exc:
+        fail("(file)", f"not UTF-8 text ({exc.reason} at byte {exc.start})")
     except yaml.YAMLError as exc:
         fail("(file)", "invalid YAML: " + " ".join(str(exc).split()))
     if not isinstance(raw, dict):
@@ -272,6 +276,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             check_task(f"{where}.", cfg["env"], cfg["env_options"], stage_raw)
         if cfg["selection"] != SELECTION_DEFAULTS and cfg["select"] != "best":
             fail(f"{where}.selection", f"used only with select: best (this stage selects {cfg['select']!r})")
+        if cfg["select"] == "best" and not cfg["selection"].get("episodes") and cfg["eval_episodes"] < 1:
+            fail(f"{where}.eval_episodes", "select: best scores each checkpoint on eval_episodes episodes: give >= 1 (or selection.episodes)")
         if check_envs and cfg["selection"] != SELECTION_DEFAULTS:
             scored = selection_task(cfg)
             check_task(f"{where}.selection.", scored["env"], scored["env_options"])
