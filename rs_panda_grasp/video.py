@@ -82,8 +82,9 @@ def record(
     from robosuite.utils import binding_utils
 
     path = pathlib.Path(path)
-    if frame_skip < 1 or fps < 1 or width < 16 or height < 16 or episodes < 1:
-        raise ValueError("frame_skip, fps and episodes must be >= 1 and width, height >= 16")
+    for name, value, least in (("frame_skip", frame_skip, 1), ("fps", fps, 1), ("episodes", episodes, 1), ("width", width, 16), ("height", height, 16)):
+        if value < least:
+            raise ValueError(f"{name} must be >= {least}, got {value}")
     if path.suffix.lower() not in VIDEO_SUFFIXES:
         raise ValueError(f"output {path} must end in .mp4 or .gif")
     options = dict(env_options or {})
@@ -153,14 +154,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--env", help="task name (default: the checkpoint's training env)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE", help="task option, repeatable")
     parser.add_argument("-o", "--output", default="runs/videos/policy.mp4", type=output_file, help=".mp4 or .gif (default: runs/videos/policy.mp4, under the current folder)")
-    parser.add_argument("--episodes", type=int, default=1)
-    parser.add_argument("--camera", default="frontview")
-    parser.add_argument("--width", type=int, default=640)
-    parser.add_argument("--height", type=int, default=480)
-    parser.add_argument("--fps", type=int, default=25)
+    parser.add_argument("--episodes", type=int, default=1, help="episodes, one after another in the file (default 1)")
+    parser.add_argument("--camera", default="frontview", help="a camera of the scene (default frontview; e.g. agentview, birdview, sideview)")
+    parser.add_argument("--width", type=int, default=640, help="pixels (default 640)")
+    parser.add_argument("--height", type=int, default=480, help="pixels (default 480)")
+    parser.add_argument("--fps", type=int, default=25, help="frames a second of the file (default 25)")
     parser.add_argument("--frame-skip", type=int, default=10, help="keep every N-th policy step (250 Hz)")
     parser.add_argument("--seed", type=seed_argument, default=HELD_OUT_SEED, help=f"episode i has seed SEED + i (default {HELD_OUT_SEED}, held out of training)")
-    parser.add_argument("--no-caption", action="store_true")
+    parser.add_argument("--no-caption", action="store_true", help="leave out the caption (step, phase, success) drawn on each frame")
     parser.add_argument("--viewer", action="store_true", help="on-screen robosuite viewer instead of a file")
     args = parser.parse_args(argv)
     try:

@@ -54,6 +54,10 @@ def test_cli_errors_are_clear_and_need_no_gl(no_gl, tmp_path, capsys):
     assert "must end in .mp4 or .gif" in capsys.readouterr().err
     assert main(["zero", "--camera", "nope", "-o", str(tmp_path / "x.mp4")]) == 2
     assert "unknown camera 'nope'" in capsys.readouterr().err
+    assert main(["zero", "--width", "8", "-o", str(tmp_path / "x.mp4")]) == 2  # the bad one named
+    assert "width must be >= 16, got 8" in capsys.readouterr().err
+    assert main(["zero", "--env-option", "horizon=0", "-o", str(tmp_path / "x.mp4")]) == 2  # not an empty file
+    assert "horizon must be" in capsys.readouterr().err
     # good arguments, but no GL: the render hint, and nothing written
     assert main(["zero", "--env-option", "horizon=5", "-o", str(tmp_path / "x.mp4")]) == 2
     err = capsys.readouterr().err
