@@ -64,6 +64,9 @@ def test_joint_noise_is_a_fraction_of_each_joints_range(make_env):
         (dict(horizon=2.5), "horizon must be"),
         (dict(control_freq=0), "control_freq must be a positive number .* got 0"),
         (dict(control_freq=float("inf")), "control_freq must be"),
+        (dict(kv="x"), "kv must be a number or 7 numbers, got 'x'"),
+        (dict(max_joint_velocity=[1.0, 2.0]), "max_joint_velocity must be a scalar or have 7 entries"),
+        (dict(friction_smoothing="x"), "friction_smoothing must be a positive number"),
     ],
 )
 def test_variation_options_are_validated(options, match):

@@ -54,7 +54,10 @@ CONFIG_PATH = pathlib.Path(__file__).with_name("paper_joint_velocity.json")
 
 
 def _as_vector(values: float | Sequence[float], n: int, name: str) -> np.ndarray:
-    arr = np.asarray(values, dtype=np.float64)
+    try:
+        arr = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or {n} numbers, got {values!r}") from None
     if arr.ndim == 0:
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
@@ -114,8 +117,8 @@ class JointVelocityLaw:
         self.max_joint_velocity = _as_vector(max_joint_velocity, n, "max_joint_velocity")
         if np.any(self.max_joint_velocity <= 0):
             raise ValueError(f"max_joint_velocity must be positive, got {self.max_joint_velocity.tolist()}")
-        if friction_smoothing <= 0:
-            raise ValueError(f"friction_smoothing must be positive, got {friction_smoothing}")
+        if isinstance(friction_smoothing, bool) or not isinstance(friction_smoothing, (int, float)) or not friction_smoothing > 0:
+            raise ValueError(f"friction_smoothing must be a positive number, got {friction_smoothing!r}")
         self.friction_smoothing = float(friction_smoothing)
         self.damping = model.dof_damping[self.dof].copy()
         self.frictionloss = model.dof_frictionloss[self.dof].copy()

@@ -167,7 +167,7 @@ class TaskOptions:
             "object_mass_range", self.object_mass_range, "on the objects' mass", MIN_OBJECT_MASS_SCALE, MAX_OBJECT_MASS_SCALE
         )
         self.reward = R.validate_weights(R.BASELINE_WEIGHTS if self.reward is None else self.reward)
-        for name in ("distance_scale", "velocity_radius", "lift_switch_distance", "lift_height"):
+        for name in ("distance_scale", "velocity_radius", "lift_switch_distance", "lift_height", "friction_smoothing"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
