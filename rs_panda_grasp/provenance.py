@@ -158,8 +158,13 @@ def main(argv: list[str] | None = None) -> int:
     status = 0
     for stage in args.stages:
         path = stage / ENVIRONMENT_FILE
-        if not path.is_file():
-            print(f"{stage}: no {ENVIRONMENT_FILE} (trained before stages recorded their environment)", file=sys.stderr)
+        problem = None
+        if not stage.is_dir():
+            problem = "a file, not a stage folder" if stage.exists() else "no such stage folder"
+        elif not path.is_file():
+            problem = f"no {ENVIRONMENT_FILE} (trained before stages recorded their environment)"
+        if problem:
+            print(f"{stage}: {problem}", file=sys.stderr)
             status = 2
             continue
         first = json.loads(path.read_text())["sessions"][0]

@@ -93,6 +93,8 @@ def test_cli_compares_a_stage_with_this_environment(tmp_path, capsys):
     assert f"{same}: the environment it began training in" in capsys.readouterr().out
     assert provenance.main([str(bare)]) == 2
     assert "no environment.json" in capsys.readouterr().err
+    assert provenance.main([str(tmp_path / "absent")]) == 2
+    assert f"{tmp_path / 'absent'}: no such stage folder" in capsys.readouterr().err
 
 
 def test_a_stage_resumed_in_another_environment_says_what_changed(tmp_path, capsys):
