@@ -232,12 +232,14 @@ def summary(key: str, values: list[Any], results: dict[str, dict[str, dict]], tr
 
 def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.files import output_folder
+    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import HELD_OUT_SEED, add_rollout_arguments, parse_env_options
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.envelope", description=__doc__.splitlines()[0])
     parser.add_argument("policies", nargs="+", metavar="POLICY", help="checkpoints or built-in policies (as evaluate)")
     parser.add_argument("--axis", nargs="+", required=True, metavar=("KEY", "VALUE"),
-                        help="a task option or perturbation, then its values (YAML: 0.04, [0.12,0.12])")
+                        help="a task option (joint_noise, object_xy_range, object_offset, ...; docs/tasks.md) or a perturbation "
+                             f"({', '.join(Perturbations.names())}), then its values (YAML: 0.04, [0.12,0.12])")
     add_rollout_arguments(parser, episodes=200, seed=HELD_OUT_SEED, json_output=False)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--perturb", action="append", metavar="KEY=VALUE", help="a perturbation held at every point, repeatable")
