@@ -70,9 +70,11 @@ def check_existing_output(cur: Curriculum, runs_dir: Path, ignore: tuple[str, ..
         before, now = ({k: v for k, v in d.items() if k not in ignore} for d in (before, now))
         if before != now:
             keys = sorted(k for k in set(before) | set(now) if before.get(k) != now.get(k))
+            fix = ("rerun with --reselect to choose its final/ again by the new selection, "
+                   if not ignore and set(keys) <= set(SELECTION_KEYS) else "")
             raise ConfigError(
                 f"{cur.path}: stages[{stage.index}]: differs from {existing} in {', '.join(keys)}; "
-                "use another run name (run:) or remove that folder"
+                f"{fix}use another run name (run:) or remove that folder"
             )
 
 
@@ -94,6 +96,31 @@ def check_start_stages(cur: Curriculum, runs_dir: Path) -> None:
             f"{cur.path}: stages[{stage.index}].start_from: stage {stage.start_stage!r} is not run here (--stages) "
             f"and {start} has no final/ policy; run that stage first{hint}"
         )
+
+
+def with_start_stages(full: Curriculum, names: list[str]) -> list[str]:
+    """``names`` and every stage of ``full`` they start from, directly or through another (config order)."""
+    by_name = {s.name: s for s in full.stages}
+    needed, todo = set(), list(names)
+    while todo:
+        name = todo.pop()
+        if name in by_name and name not in needed:
+            needed.add(name)
+            if by_name[name].start_stage is not None:
+                todo.append(by_name[name].start_stage)
+    return [s.name for s in full.stages if s.name in needed]
+
+
+def check_run_folder(full: Curriculum, seed: int | None, names: list[str] | None, runs_dir: Path, reselect: bool = False) -> Curriculum:
+    """The stages to run (``select_stages``), after refusing a run folder they would mix with: a stage made by
+    another config, among them and among the stages they start from (so ``--stages`` cannot train on a start stage
+    the config no longer describes), and (unless ``reselect``) a left-out start stage with no final policy."""
+    cur = select_stages(full, seed, names)
+    checked = select_stages(full, seed, with_start_stages(full, names)) if names else cur
+    check_existing_output(checked, runs_dir, ignore=SELECTION_KEYS if reselect else ())
+    if not reselect:
+        check_start_stages(cur, runs_dir)
+    return cur
 
 
 def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> dict[str, dict]:
@@ -243,10 +270,7 @@ def main(argv: list[str] | None = None) -> int:
         print(_usage(parser))
         return USAGE_EXIT
     try:
-        cur = select_stages(load_config(args.config), args.seed, args.stages)
-        check_existing_output(cur, args.runs_dir, ignore=SELECTION_KEYS if args.reselect else ())
-        if not args.reselect:
-            check_start_stages(cur, args.runs_dir)
+        cur = check_run_folder(load_config(args.config), args.seed, args.stages, args.runs_dir, args.reselect)
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.config import ConfigError, load_config
-from rs_panda_grasp.curriculum import check_existing_output, select_stages
+from rs_panda_grasp.curriculum import check_run_folder, select_stages
 from rs_panda_grasp.files import output_folder
 
 USAGE_EXIT = 2
@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         base = load_config(args.config)
         names = [s.name for s in select_stages(base, None, args.stages).stages]
         for seed in args.seeds:
-            check_existing_output(select_stages(load_config(args.config, check_envs=False), seed, args.stages), args.runs_dir)
+            check_run_folder(load_config(args.config, check_envs=False), seed, args.stages, args.runs_dir)
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT

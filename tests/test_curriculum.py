@@ -294,6 +294,19 @@ def test_rerun_skips_finished_stages_and_refuses_changed_config(tiny_run, tmp_pa
     assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"{path}: stages[1]: differs from") and "timesteps" in err
+    # a stage left out by --stages is still checked when a stage run starts from it
+    changed = yaml.safe_load(yaml.safe_dump(TINY))
+    changed["stages"][0]["timesteps"] = 400
+    path.write_text(yaml.safe_dump(changed))
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress", "--stages", "penalised"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"{path}: stages[0]: differs from") and "timesteps" in err
+    # a change of the selection keys alone points to --reselect
+    changed = yaml.safe_load(yaml.safe_dump(TINY))
+    changed["stages"][1]["eval_episodes"] = 3
+    path.write_text(yaml.safe_dump(changed))
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2
+    assert "in eval_episodes; rerun with --reselect" in capsys.readouterr().err
     assert {p: p.stat().st_mtime_ns for p in run.rglob("*") if p.is_file()} == stamps
 
 

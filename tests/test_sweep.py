@@ -45,6 +45,13 @@ def test_bad_config_is_rejected_before_ray_starts(tmp_path, capsys):
     assert main([str(config), "--seeds", "0", "1", "--runs-dir", str(tmp_path / "runs")]) == 2
     assert "n_envs" in capsys.readouterr().err and not (tmp_path / "runs").exists()
     assert main([str(config), "--seeds", "1", "1"]) == 2
+    # --stages without its start stage's final policy: refused before Ray, as the curriculum runner refuses it
+    config = tmp_path / "sweepy.yaml"
+    config.write_text(yaml.safe_dump(TINY))
+    capsys.readouterr()
+    assert main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs"), "--stages", "tuned"]) == 2
+    assert "stages[1].start_from: stage 'base' is not run here" in capsys.readouterr().err
+    assert not (tmp_path / "runs").exists()
 
 
 def test_mean_interval():
