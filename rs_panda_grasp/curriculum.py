@@ -18,6 +18,7 @@ import re
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -213,18 +214,35 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
     return written
 
 
+def _selection_changed(stage: Any, stage_dir: Path) -> bool:
+    """Whether the config chooses this finished stage's final/ differently from how it was chosen."""
+    before = deep_merge(STAGE_DEFAULTS, yaml.safe_load((stage_dir / "stage.yaml").read_text()))
+    now = yaml.safe_load(stage_yaml(stage))
+    return any(before.get(k) != now.get(k) for k in SELECTION_KEYS)
+
+
 def reselect(cur: Curriculum, runs_dir: Path) -> int:
-    """``--reselect``: every stage of ``cur`` chooses its final/ again (training/stage.py's reselect_stage)."""
+    """``--reselect``: every stage of ``cur`` whose selection the config changed chooses its final/ again
+    (training/stage.py's reselect_stage); a finished stage that started from a replaced final/ is named."""
     from rs_panda_grasp.training.stage import reselect_stage
 
+    replaced: list[str] = []
     for stage in cur.stages:
         stage_dir = runs_dir / cur.run / stage.name
-        try:
-            result = reselect_stage(stage, stage_dir, log=lambda msg: print(msg, flush=True))
-        except (ValueError, FolderBusy) as exc:
-            print(exc, file=sys.stderr)
-            return USAGE_EXIT
-        print(f"  {stage.name}: evaluation success {result['success_rate']:.0%} over {result['episodes']} episodes", flush=True)
+        if stage.settings.select == "best" and (stage_dir / "stage.yaml").is_file() and not _selection_changed(stage, stage_dir):
+            print(f"  {stage.name}: selection unchanged, skipping", flush=True)
+        else:
+            try:
+                result = reselect_stage(stage, stage_dir, log=lambda msg: print(msg, flush=True))
+            except (ValueError, FolderBusy) as exc:
+                print(exc, file=sys.stderr)
+                return USAGE_EXIT
+            print(f"  {stage.name}: evaluation success {result['success_rate']:.0%} over {result['episodes']} episodes", flush=True)
+            replaced.append(stage.name)
+    for stage in cur.stages:
+        if stage.start_stage in replaced and (runs_dir / cur.run / stage.name / "DONE").is_file():
+            print(f"note: {stage.name} was trained from {stage.start_stage}'s previous final/; remove "
+                  f"{runs_dir / cur.run / stage.name} and rerun to train it from the new one", file=sys.stderr)
     return 0
 
 

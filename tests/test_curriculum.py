@@ -611,10 +611,30 @@ def test_reselect_chooses_final_again_without_training_and_loses_nothing(tmp_pat
     assert main([str(path), "--runs-dir", str(runs), "--check"]) == 0  # the folder now is what the config gives
 
     before = {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()}
-    assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 2  # once only: previous_selection/ exists
+    assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 0  # the same selection again: nothing to do
+    more = {**reselected, "defaults": {**reselected["defaults"], "selection": {"episodes": 3, "env_options": scored}}}
+    assert main([str(write_config(tmp_path, more)), "--runs-dir", str(runs), "--reselect"]) == 2  # once only: previous_selection/ exists
     longer = {**reselected, "stages": [{"name": "base", "timesteps": 400}]}
     assert main([str(write_config(tmp_path, longer)), "--runs-dir", str(runs), "--reselect"]) == 2  # not a selection key
     assert {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()} == before
+
+
+def test_reselect_leaves_unchanged_stages_and_names_those_trained_from_a_replaced_final(tmp_path, capsys):
+    config = yaml.safe_load(yaml.safe_dump(TINY))
+    config["run"] = "chain"
+    config["defaults"]["select"] = "best"
+    runs = tmp_path / "runs"
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--no-progress"]) == 0
+    later = runs / "chain" / "penalised"
+    untouched = {p: p.read_bytes() for p in later.rglob("*") if p.is_file()}
+    config["stages"][0]["selection"] = {"episodes": 3}  # the base only is chosen differently
+    capsys.readouterr()
+    assert main([str(write_config(tmp_path, config)), "--runs-dir", str(runs), "--reselect"]) == 0
+    captured = capsys.readouterr()
+    assert (runs / "chain" / "base" / "previous_selection").is_dir()
+    assert "penalised: selection unchanged, skipping" in captured.out
+    assert {p: p.read_bytes() for p in later.rglob("*") if p.is_file()} == untouched
+    assert f"note: penalised was trained from base's previous final/; remove {later} and rerun" in captured.err
 
 
 def test_reselect_refuses_a_stage_without_checkpoints_or_select_best(tmp_path, capsys):
