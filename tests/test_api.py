@@ -133,3 +133,21 @@ def test_terminate_on_success_ends_the_episode_at_the_first_successful_step():
         *_, done, info = task.step(script())
         assert done == (t == first) == info["success"], t
     task.close()
+
+
+def test_a_gym_reset_seed_gives_the_start_of_the_evaluation_episode_with_that_seed():
+    from rs_panda_grasp.gym_env import make_task
+    from rs_panda_grasp.rollout import reset_episode
+
+    options = {"object_xy_range": [0.05, 0.05], "joint_noise": 0.02}
+    env = gym.make("rs_panda_grasp/PandaGraspCube-v0", **options)
+    task = make_task("PandaGraspCube", options)  # what evaluate runs
+    starts = []
+    for seed in (7, 8):
+        obs, _ = env.reset(seed=seed)
+        reset_episode(task, seed)
+        np.testing.assert_array_equal(obs, task.state_vector())
+        starts.append(obs)
+    assert np.abs(starts[0] - starts[1]).max() > 1e-3  # the seeds draw different starts
+    env.close()
+    task.close()
