@@ -138,6 +138,11 @@ def run_curriculum(cur: Curriculum, runs_dir: Path, progress: bool = True) -> di
         head = f"[{position}/{len(cur.stages)}] {stage.name}: {s.algo.upper()} on {s.env}, {s.timesteps:,} steps"
         if (stage_dir / "DONE").is_file():
             print(f"{head}: done, skipping", flush=True)
+            if s.showcase and not (stage_dir / "video.mp4").is_file() and (stage_dir / "eval.json").is_file():
+                import json  # a video that could not be made before (no GL then): try again
+
+                for line in write_showcase(stage_dir, json.loads((stage_dir / "eval.json").read_text())):
+                    print(f"  {line}", flush=True)
             continue
         print(head, flush=True)
         start = run_dir / stage.start_stage / "final" if stage.start_stage else stage.start_path
@@ -210,7 +215,7 @@ def write_showcase(stage_dir: Path, result: dict) -> list[str]:
         video = record(policy.env_name, policy, stage_dir / "video.mp4", options, width=480, height=360, frame_skip=6, seed=HELD_OUT_SEED)
         written.append(f"wrote {stage_dir / 'video.mp4'} ({video['frames']} frames of one evaluation episode)")
     except RuntimeError as exc:  # no GL: say how to get it, keep the rest
-        written.append(f"no video: {str(exc).splitlines()[0]}")
+        written.append(f"no video: {str(exc).splitlines()[0]} (rerun the same command once rendering works: it makes the video)")
     return written
 
 

@@ -251,6 +251,13 @@ def test_showcase_writes_curve_and_video(tmp_path, capsys):
         pytest.fail("no EGL/OSMesa library: install libegl1 libegl-mesa0 or libosmesa6 to render the showcase video")
     frames = iio.imread(stage / "video.mp4")
     assert frames.shape[0] == 40 // 6 + 1 + 1 and frames.std() > 10  # every 6th of 40 steps (0..36), then the last
+    # a video that could not be made (no GL at the time) is made by rerunning the finished stage
+    (stage / "video.mp4").unlink()
+    capsys.readouterr()
+    assert curriculum([str(path), "--runs-dir", str(tmp_path / "runs"), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "done, skipping" in out and "video.mp4" in out
+    assert iio.imread(stage / "video.mp4").shape[0] == frames.shape[0]
 
 
 def _band_steps_and_lift(env: GraspGymEnv, seed: int, **teacher) -> tuple[int, bool]:
