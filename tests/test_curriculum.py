@@ -440,6 +440,30 @@ def test_a_second_process_on_a_stage_being_trained_is_refused_and_a_killed_holde
     assert (stage / "DONE").is_file() and not (stage / ".lock").exists()
 
 
+def test_ctrl_c_in_a_ppo_rollout_checkpoints_its_start_and_the_resumed_stage_ends_at_its_timesteps(tmp_path):
+    """PPO throws a rollout cut short by Ctrl-C away unlearned: the checkpoint counts the steps up to its start,
+    so the rerun collects it again, whole, and the stage ends at exactly its timesteps (not a part-rollout past)."""
+    config = {"run": "cut", "defaults": {**TINY["defaults"], "checkpoint_every": 1_000_000, "log_every": 100},
+              "stages": [{"name": "base", "timesteps": 6000}]}
+    path = write_config(tmp_path, config)
+    runs = tmp_path / "runs"
+    stage = runs / "cut" / "base"
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        wait_for(lambda: (stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) >= 4,
+                 proc, "three progress.csv rows")
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, out
+    saved = [int(p.name[5:]) for p in (stage / "checkpoints").glob("step_*")]
+    assert len(saved) == 1 and saved[0] % 100 == 0 and 0 < saved[0] < 6000, saved  # a rollout (100 steps) boundary
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert json.loads((stage / "final" / "checkpoint.json").read_text())["num_timesteps"] == 6000
+
+
 def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it(tmp_path, capture_learn):
     """SAC, interrupted by SIGINT (Ctrl-C) between periodic checkpoints: the run saves where it is,
     replay buffer included, exits 130; the rerun loads weights, optimizers, entropy coefficient,

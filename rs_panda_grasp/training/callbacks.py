@@ -97,12 +97,14 @@ class Checkpointer(BaseCallback):
         self.curve = curve
         self.replay_buffer = replay_buffer
         self._next = 0
+        self.rollout_start = 0
 
     def _on_training_start(self) -> None:
         self.folder.mkdir(parents=True, exist_ok=True)
         self._next = (self.num_timesteps // self.every + 1) * self.every
 
     def _on_rollout_start(self) -> None:
+        self.rollout_start = self.num_timesteps
         if self.num_timesteps >= self._next:
             self.save()
             self._next = (self.num_timesteps // self.every + 1) * self.every
@@ -110,8 +112,16 @@ class Checkpointer(BaseCallback):
     def _on_step(self) -> bool:
         return True
 
+    def save_interrupted(self, on_policy: bool) -> None:
+        """Ctrl-C: an on-policy rollout cut short is thrown away unlearned, so its checkpoint counts the steps up
+        to that rollout's start (the weights are those of then): the resumed run collects it again, whole, and
+        ends at the stage's timesteps. Only the normalisation statistics keep the cut rollout's observations."""
+        if on_policy:
+            self.model.num_timesteps = self.rollout_start
+        self.save()
+
     def save(self) -> None:
-        target = step_folder(self.stage_dir, self.num_timesteps)
+        target = step_folder(self.stage_dir, self.model.num_timesteps)
         if target.exists():
             return
         save_checkpoint(self.model, self.vecnorm, target, self.curve.wall_seconds, self.replay_buffer)

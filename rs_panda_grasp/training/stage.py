@@ -207,7 +207,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                     raise KeyboardInterrupt  # stopped cleanly at a step: save below, then tell the CLI
             except KeyboardInterrupt:
                 if not non_finite_parameters(model):
-                    checkpointer.save()  # Ctrl-C: keep what was learned; rerunning resumes from here
+                    checkpointer.save_interrupted(stage.algo == "ppo")  # Ctrl-C: keep what was learned; rerunning resumes from here
                 raise
             except ValueError as exc:
                 # e.g. torch refusing a distribution built from NaN weights inside an update; what
