@@ -771,7 +771,7 @@ def test_nan_inside_an_update_ends_with_one_line_and_keeps_the_finite_checkpoint
     assert main([str(write_config(tmp_path, NAN_RUN)), "--runs-dir", str(runs), "--no-progress"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1, err
-    assert "training diverged (NaN in the policy: action_net.bias)" in err[0] and "near step 200" in err[0]
+    assert "training diverged (non-finite in the policy: action_net.bias)" in err[0] and "near step 200" in err[0]
     assert "mean_bound" in err[0] and err[0].startswith(str(runs / "nan" / "base"))
     stage = runs / "nan" / "base"
     assert not (stage / "final").exists() and not (stage / "DONE").exists()
@@ -785,7 +785,7 @@ def test_nan_weights_after_an_update_are_caught_before_they_are_checkpointed(tmp
     runs = tmp_path / "runs"
     assert main([str(write_config(tmp_path, NAN_RUN)), "--runs-dir", str(runs), "--no-progress"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "training diverged (NaN in the policy: action_net.bias)" in err[0] and "near step 200" in err[0], err
+    assert len(err) == 1 and "training diverged (non-finite in the policy: action_net.bias)" in err[0] and "near step 200" in err[0], err
     stage = runs / "nan" / "base"
     assert not (stage / "final").exists() and not (stage / "DONE").exists()
     assert _checkpoint_weights_finite(stage) == {"step_100": True}
@@ -794,6 +794,23 @@ def test_nan_weights_after_an_update_are_caught_before_they_are_checkpointed(tmp
     assert main([str(runs.parent / "nan.yaml"), "--runs-dir", str(runs), "--no-progress"]) == 0
     assert "resuming from checkpoints/step_100" in capsys.readouterr().out
     assert load_policy(stage)[0].num_timesteps == 1000
+
+
+def test_a_finite_log_std_whose_std_overflows_counts_as_diverged():
+    import gymnasium as gym
+    import torch as th
+    from stable_baselines3 import PPO
+
+    from rs_panda_grasp.training.divergence import non_finite_parameters
+
+    model = PPO("MlpPolicy", gym.make("Pendulum-v1"), n_steps=64, batch_size=32)
+    assert non_finite_parameters(model) == []
+    with th.no_grad():
+        model.policy.log_std.fill_(50.0)  # std e^50: finite, absurd, not a divergence by this test
+    assert non_finite_parameters(model) == []
+    with th.no_grad():
+        model.policy.log_std.fill_(100.0)  # e^100 overflows float32: torch refuses the distribution
+    assert non_finite_parameters(model) == ["log_std (its std overflows)"]
 
 
 @pytest.mark.parametrize("weights_nan, message", [
@@ -816,7 +833,7 @@ def test_divergence_is_told_by_the_weights_not_by_the_error_text(tmp_path, monke
     if weights_nan:
         assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 1
         err = capsys.readouterr().err.strip().splitlines()
-        assert len(err) == 1 and "training diverged (NaN in the policy: value_net.weight)" in err[0], err
+        assert len(err) == 1 and "training diverged (non-finite in the policy: value_net.weight)" in err[0], err
     else:  # torch's words with finite weights: not a divergence, the error is not hidden
         with pytest.raises(ValueError, match="invalid values"):
             main([str(path), "--runs-dir", str(runs), "--no-progress"])

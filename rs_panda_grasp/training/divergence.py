@@ -14,19 +14,24 @@ class TrainingDiverged(Exception):
 
 
 def non_finite_parameters(model: BaseAlgorithm) -> list[str]:
-    """Names of the policy's parameters (actor, critics, log_std, ...) holding NaN or inf; [] if none."""
+    """Names of the policy's parameters (actor, critics, log_std, ...) holding NaN or inf, or a finite log_std
+    whose std overflows to inf (torch then refuses the distribution as it refuses NaN); [] if none."""
     if hasattr(model.policy, "actor_state"):  # SBX: flax parameter trees, no torch parameters
         from rs_panda_grasp.training.sac_sbx import non_finite_sbx_parameters
 
         return non_finite_sbx_parameters(model)
-    return [name for name, p in model.policy.named_parameters() if not bool(th.isfinite(p).all())]
+    bad = [name for name, p in model.policy.named_parameters() if not bool(th.isfinite(p).all())]
+    log_std = getattr(model.policy, "log_std", None)
+    if isinstance(log_std, th.Tensor) and "log_std" not in bad and not bool(th.isfinite(log_std.detach().exp()).all()):
+        bad.append("log_std (its std overflows)")
+    return bad
 
 
 def diverged(stage_dir: Path, model: BaseAlgorithm) -> TrainingDiverged:
     """The one-line error of a stage whose weights went non-finite."""
     bad = non_finite_parameters(model)
     return TrainingDiverged(
-        f"{stage_dir}: training diverged (NaN in the policy: {', '.join(bad[:3])}{', ...' if len(bad) > 3 else ''}) "
+        f"{stage_dir}: training diverged (non-finite in the policy: {', '.join(bad[:3])}{', ...' if len(bad) > 3 else ''}) "
         f"near step {model.num_timesteps:,}; checkpoints before it are kept and rerunning resumes from the latest; "
         "for the tanh-squashed policy set policy.mean_bound (e.g. 3.0)"
     )
