@@ -440,6 +440,22 @@ def test_a_second_process_on_a_stage_being_trained_is_refused_and_a_killed_holde
     assert (stage / "DONE").is_file() and not (stage / ".lock").exists()
 
 
+def interrupt_after_rows(config: Path, runs: Path, stage: Path, rows: int) -> str:
+    """Run the curriculum in a subprocess, send SIGINT (Ctrl-C) once ``stage`` logged ``rows`` learning-curve
+    rows, and return its output after checking it exited 130."""
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(config), "--runs-dir", str(runs), "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        wait_for(lambda: (stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) > rows,
+                 proc, f"{rows} progress.csv rows")
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, out
+    return out
+
+
 def test_ctrl_c_in_a_ppo_rollout_checkpoints_its_start_and_the_resumed_stage_ends_at_its_timesteps(tmp_path):
     """PPO throws a rollout cut short by Ctrl-C away unlearned: the checkpoint counts the steps up to its start,
     so the rerun collects it again, whole, and the stage ends at exactly its timesteps (not a part-rollout past)."""
@@ -448,16 +464,7 @@ def test_ctrl_c_in_a_ppo_rollout_checkpoints_its_start_and_the_resumed_stage_end
     path = write_config(tmp_path, config)
     runs = tmp_path / "runs"
     stage = runs / "cut" / "base"
-    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        wait_for(lambda: (stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) >= 4,
-                 proc, "three progress.csv rows")
-        proc.send_signal(signal.SIGINT)
-        out, _ = proc.communicate(timeout=600)
-    finally:
-        proc.kill()
-    assert proc.returncode == 130, out
+    interrupt_after_rows(path, runs, stage, 3)
     saved = [int(p.name[5:]) for p in (stage / "checkpoints").glob("step_*")]
     assert len(saved) == 1 and saved[0] % 100 == 0 and 0 < saved[0] < 6000, saved  # a rollout (100 steps) boundary
     assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 0
@@ -478,17 +485,8 @@ def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it
     path = write_config(tmp_path, config)
     runs = tmp_path / "runs"
     stage = runs / "interrupted" / "base"
-    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        # two learning-curve rows (steps 100, 200): learn() is running, past learning_starts, updating
-        wait_for(lambda: (stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) >= 3,
-                 proc, "two progress.csv rows")
-        proc.send_signal(signal.SIGINT)
-        out, _ = proc.communicate(timeout=600)
-    finally:
-        proc.kill()
-    assert proc.returncode == 130, out
+    # two learning-curve rows (steps 100, 200): learn() is running, past learning_starts, updating
+    out = interrupt_after_rows(path, runs, stage, 2)
     assert "interrupted; rerun the same command to resume from the latest checkpoint" in out
     checkpoints = list((stage / "checkpoints").glob("step_*"))
     assert len(checkpoints) == 1, checkpoints  # none periodic: this one is Ctrl-C's
