@@ -143,7 +143,7 @@ def check(
     env_name: str | None = None,
     env_options: dict | None = None,
     episodes: int = 20,
-    seed: int = 424242,
+    seed: int = 424242,  # policies.HELD_OUT_SEED, written out to keep this module's import light (tested equal)
     rate_limit: bool = False,
 ) -> dict[str, Any]:
     """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics."""

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import warnings
 from pathlib import Path
@@ -31,7 +30,7 @@ import numpy as np
 import torch as th
 from torch import nn
 
-from rs_panda_grasp.files import atomic_file, output_file
+from rs_panda_grasp.files import atomic_file, output_file, output_problem
 from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
 
 #: File formats by suffix.
@@ -190,11 +189,11 @@ def export(checkpoint: str | Path, output: str | Path) -> dict[str, Any]:
     fmt = FORMATS.get(output.suffix)
     if fmt is None:
         raise ExportError(f"{output}: unknown suffix {output.suffix!r}; use one of {', '.join(FORMATS)}")
-    if not output.parent.is_dir():
-        raise ExportError(f"{output}: folder {str(output.parent)!r} does not exist")
-    if not os.access(output.parent, os.W_OK):
-        raise ExportError(f"{output}: folder {str(output.parent)!r} is not writable")
+    problem = output_problem(output)
+    if problem:
+        raise ExportError(problem)
     module, meta = deployable(checkpoint)
+    output.parent.mkdir(parents=True, exist_ok=True)  # as evaluate and video do; only once the checkpoint loaded
     meta["format"] = fmt
     example = th.zeros(1, 46, dtype=th.float32)
 

@@ -72,3 +72,13 @@ def test_deploy_check_bad_input(capsys):
     assert main(["no/such/policy.onnx"]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["scripted", "--episodes", "0"]) == 2
+
+
+def test_check_defaults_to_the_held_out_seed():
+    """``check`` writes the seed out (a light import); it must stay the one every other tool starts from."""
+    import inspect
+
+    from rs_panda_grasp.deploy_check import check
+    from rs_panda_grasp.policies import HELD_OUT_SEED
+
+    assert inspect.signature(check).parameters["seed"].default == HELD_OUT_SEED

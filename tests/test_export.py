@@ -10,7 +10,7 @@ import yaml
 
 from rs_panda_grasp.curriculum import main as curriculum
 from rs_panda_grasp.evaluate import evaluate
-from rs_panda_grasp.export import ExportedPolicy, main as export_main
+from rs_panda_grasp.export import ExportError, ExportedPolicy, export, main as export_main
 from rs_panda_grasp.policies import CheckpointPolicy, load
 
 TINY = {
@@ -55,7 +55,7 @@ def test_exported_actions_equal_checkpoint(stage_dir, tmp_path, suffix, recorded
 
 
 def test_evaluate_exported_matches_checkpoint(stage_dir, tmp_path):
-    out = tmp_path / "policy.onnx"
+    out = tmp_path / "not" / "made" / "yet" / "policy.onnx"  # export makes the folder, as evaluate and video do
     assert export_main([str(stage_dir), "-o", str(out)]) == 0
     a = evaluate(str(stage_dir), episodes=3, seed=11, workers=1)
     b = evaluate(str(out), episodes=3, seed=11, workers=1)
@@ -68,8 +68,17 @@ def test_evaluate_exported_matches_checkpoint(stage_dir, tmp_path):
 def test_export_bad_input_is_one_line_and_writes_nothing(stage_dir, tmp_path, capsys):
     assert export_main([str(stage_dir), "-o", str(tmp_path / "policy.h5")]) == 2
     assert "unknown suffix" in capsys.readouterr().err
-    assert export_main([str(stage_dir), "-o", str(tmp_path / "no" / "such" / "policy.onnx")]) == 2
-    assert "does not exist" in capsys.readouterr().err
+    blocker = tmp_path / "blocker"
+    blocker.write_text("a file, not a folder")
+    with pytest.raises(SystemExit) as exit_info:  # refused when the arguments are parsed
+        export_main([str(stage_dir), "-o", str(blocker / "policy.onnx")])
+    assert exit_info.value.code == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+    with pytest.raises(ExportError, match="is a file, not a folder"):  # and by the function itself
+        export(stage_dir, blocker / "policy.onnx")
+    assert export_main([str(tmp_path / "no_stage"), "-o", str(tmp_path / "unmade" / "policy.onnx")]) == 2
+    assert not (tmp_path / "unmade").exists()  # a checkpoint that fails to load leaves no empty folder
+    assert "no such file or folder" in capsys.readouterr().err
     locked = tmp_path / "locked"
     locked.mkdir()
     locked.chmod(0o500)
@@ -89,7 +98,7 @@ def test_export_bad_input_is_one_line_and_writes_nothing(stage_dir, tmp_path, ca
     assert export_main([str(bare), "-o", str(tmp_path / "policy.onnx")]) == 2
     err = capsys.readouterr().err
     assert "vecnormalize.pkl" in err and len(err.strip().splitlines()) == 1
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "locked"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bare", "blocker", "locked"]
 
 
 def test_video_of_an_exported_policy(stage_dir, tmp_path, offscreen_gl):
