@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import multiprocessing as mp
 import os
 import sys
 import time
@@ -42,6 +41,7 @@ import numpy as np
 from rs_panda_grasp import rollout
 from rs_panda_grasp.evaluate_format import format_result
 from rs_panda_grasp.policies import HELD_OUT_SEED
+from rs_panda_grasp.processes import quiet_forkserver
 from rs_panda_grasp.rewards import inside_band
 from rs_panda_grasp.tasks.state import ARM_DOF, STATE_LAYOUT
 
@@ -341,7 +341,7 @@ def evaluate(
     if workers == 1:
         parts = [_worker(jobs[0])]
     else:
-        with mp.get_context("forkserver").Pool(workers) as pool:
+        with quiet_forkserver().Pool(workers) as pool:  # Ctrl-C: the parent terminates it
             parts = pool.map(_worker, jobs)
     elapsed = time.perf_counter() - t0
     per_episode = sorted((e for part in parts for e in part), key=lambda e: e["seed"])

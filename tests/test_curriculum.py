@@ -471,6 +471,45 @@ def test_ctrl_c_in_a_ppo_rollout_checkpoints_its_start_and_the_resumed_stage_end
     assert json.loads((stage / "final" / "checkpoint.json").read_text())["num_timesteps"] == 6000
 
 
+def test_ctrl_c_in_dagger_with_workers_prints_no_traceback_and_the_rerun_resumes_its_rounds(tmp_path):
+    """Ctrl-C reaches DAgger's worker processes too (a terminal signals the whole process group): they
+    stay quiet, even while they import, the parent stops them and exits 130, and the rerun goes on after
+    the latest saved round instead of round 0."""
+    config = {"run": "clone", "defaults": {**TINY["defaults"], "env_options": {"horizon": 60}},
+              "stages": [{"name": "base", "timesteps": 200, "policy": {"squash": "env"},
+                          "pretrain": {"rounds": 8, "episodes_per_round": 16, "epochs": 1, "workers": 2}}]}
+    path = write_config(tmp_path, config)
+    runs = tmp_path / "runs"
+    stage = runs / "clone" / "base"
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(runs), "--no-progress"]
+
+    def ctrl_c_once(ready) -> str:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                                env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        lines = []
+        try:
+            for line in proc.stdout:  # the workers start right after this line: Ctrl-C lands in their imports
+                lines.append(line)
+                if ready(line):
+                    break
+            os.killpg(proc.pid, signal.SIGINT)
+            out = "".join(lines) + proc.communicate(timeout=600)[0]
+        finally:
+            proc.kill()
+        assert proc.returncode == 130, out
+        assert "Traceback" not in out and "KeyboardInterrupt" not in out, out
+        return out
+
+    ctrl_c_once(lambda line: line.startswith("  pretrain: the untrained policy lifts"))
+    ctrl_c_once(lambda line: line.startswith("  pretrain round 1:"))
+    saved = [p.name for p in (stage / "pretrain_rounds").glob("round_*")]
+    assert len(saved) == 1 and int(saved[0][6:]) >= 1 and not (stage / "checkpoints").exists(), saved
+    assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 0
+    assert (stage / "DONE").is_file() and not (stage / "pretrain_rounds").exists()
+    rounds = json.loads((stage / "pretrain.json").read_text())["rounds"]
+    assert [r["round"] for r in rounds] == ["before", *range(8)]
+
+
 def test_ctrl_c_saves_a_checkpoint_with_the_replay_buffer_and_a_rerun_resumes_it(tmp_path, capture_learn):
     """SAC, interrupted by SIGINT (Ctrl-C) between periodic checkpoints: the run saves where it is,
     replay buffer included, exits 130; the rerun loads weights, optimizers, entropy coefficient,

@@ -408,3 +408,64 @@ def test_revisits_add_episodes_from_failed_starts_and_leave_the_fresh_episodes_a
     path.write_text(yaml.safe_dump({"run": "s", "stages": [stage]}))
     with pytest.raises(ConfigError, match=r"stages\[0\]\.pretrain\.revisit_failures: PPO stages only"):
         load_config(path, check_envs=False)
+
+
+class _StopAfter(Exception):
+    pass
+
+
+def _dagger_stage(workers: int):
+    return make_stage(
+        {"env_options": {"horizon": 60, "object_xy_range": [0.02, 0.02]}, "n_envs": 1,
+         "ppo": {"rollout_steps": 60, "batch_size": 30}, "policy": {"pi": [32, 32], "vf": [32, 32]},
+         "pretrain": {"rounds": 3, "episodes_per_round": 4, "epochs": 2, "value_epochs": 2, "log_std": -1.0, "workers": workers,
+                      "revisit_failures": 2}}
+    )
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_dagger_interrupted_after_a_round_resumes_to_the_same_policy(tmp_path, workers):
+    """Every round is saved: stopped after round 1 and called again, pretraining runs rounds 2.. only and
+    ends with the policy, statistics, records and step counts of a run never stopped, to the bit."""
+    from rs_panda_grasp.training.pretrain import pretrain
+
+    def run(folder, log):
+        stage = _dagger_stage(workers)
+        venv = make_vec_env(stage)
+        try:
+            model, vecnorm = build_model(stage, venv)
+            result = pretrain(model, vecnorm, stage, log=log, rounds_folder=folder)
+        finally:
+            venv.close()
+        return result, [p.detach().clone() for p in model.policy.parameters()], vecnorm.obs_rms.mean.copy()
+
+    whole = run(None, lambda _: None)
+
+    def stop_after_round_1(line):
+        if line.startswith("  pretrain round 1:"):
+            raise _StopAfter
+
+    folder = tmp_path / "pretrain_rounds"
+    with pytest.raises(_StopAfter):
+        run(folder, stop_after_round_1)
+    assert [p.name for p in folder.iterdir()] == ["round_1"]  # the latest round only
+    lines = []
+    resumed = run(folder, lines.append)
+    assert lines[0] == f"  pretrain: resuming after round 1 of 3 ({folder})"
+    assert [line.split(":")[0] for line in lines[1:]] == ["  pretrain round 2", "  pretrain critic"]
+    assert resumed[0].env_steps == whole[0].env_steps and resumed[0].episodes == whole[0].episodes
+    assert resumed[0].rounds == whole[0].rounds and resumed[0].value_loss == whole[0].value_loss
+    assert all(th.equal(a, b) for a, b in zip(resumed[1], whole[1]))
+    np.testing.assert_array_equal(resumed[2], whole[2])
+    assert resumed[0].wall_seconds > 0
+
+
+def test_a_damaged_dagger_round_is_named(tmp_path):
+    from rs_panda_grasp.training.dagger_checkpoint import load_round
+
+    saved = tmp_path / "pretrain_rounds" / "round_0"
+    saved.mkdir(parents=True)
+    (saved / "progress.json").write_text("{}")
+    (saved / "state.pt").write_bytes(b"not torch")
+    with pytest.raises(ValueError, match=r"round_0: damaged DAgger round .* remove .*pretrain_rounds to run the rounds again"):
+        load_round(tmp_path / "pretrain_rounds", None, None, np.random.default_rng(0))

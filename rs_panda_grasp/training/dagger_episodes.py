@@ -13,7 +13,6 @@ generator (as every shipped run did). ``tests/test_robust_training.py`` checks 2
 from __future__ import annotations
 
 import io
-import multiprocessing
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -26,6 +25,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.vec_env import VecNormalize
 
 from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.processes import quiet_forkserver
 from rs_panda_grasp.scripted import ScriptedGrasp
 from rs_panda_grasp.threads import single_blas_thread
 
@@ -217,7 +217,7 @@ class EpisodeWorkers:
     def __init__(self, workers: int, task: str, options: Mapping[str, Any], teacher: Mapping[str, Any],
                  hold_rotation: np.ndarray, gamma: float) -> None:
         self.workers = workers
-        self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver"), initializer=_start_worker,
+        self._pool = ProcessPoolExecutor(workers, mp_context=quiet_forkserver(), initializer=_start_worker,
                                          initargs=(task, dict(options), dict(teacher), hold_rotation, gamma))
 
     def collect(self, seeds: Sequence[int], actor: GaussianActor | None, normalize: Normalizer) -> list[Episode]:
@@ -225,5 +225,13 @@ class EpisodeWorkers:
         futures = [self._pool.submit(_collect_in_worker, chunk, actor, normalize) for chunk in chunks]
         return [episode for future in futures for episode in future.result()]
 
-    def close(self) -> None:
+    def close(self, stop_now: bool = False) -> None:
+        """Shut the pool down; ``stop_now`` (an interrupt, an error) ends the workers' episodes unfinished."""
+        if stop_now:
+            terminate = getattr(self._pool, "terminate_workers", None)  # Python >= 3.14
+            if terminate is not None:
+                terminate()
+            else:
+                for process in list((self._pool._processes or {}).values()):
+                    process.terminate()
         self._pool.shutdown(cancel_futures=True)

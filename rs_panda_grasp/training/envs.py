@@ -16,6 +16,7 @@ from stable_baselines3.common.vec_env import (
 )
 
 from rs_panda_grasp.gym_env import GraspGymEnv
+from rs_panda_grasp.processes import quiet_forkserver
 from rs_panda_grasp.rewards import TERM_NAMES
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.policy import TanhActions, tanh_in_env
@@ -86,7 +87,8 @@ def make_vec_env(stage: Stage) -> VecEnv:
     s = stage.settings
     factories = [partial(make_env, s.env, s.env_options, tanh_in_env(stage.config)) for _ in range(s.n_envs)]
     if s.vec_env == "subproc":
-        return SubprocVecEnv(factories)
+        quiet_forkserver()  # SB3's workers come from the same server: they leave Ctrl-C to the learner
+        return SubprocVecEnv(factories, start_method="forkserver")
     return DummyVecEnv(factories)
 
 

@@ -63,6 +63,7 @@ from rs_panda_grasp.training.dagger_episodes import (
     policy_action,
 )
 from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.dagger_checkpoint import DaggerProgress, load_round, save_round
 from rs_panda_grasp.training.sections import PretrainSection, squash_mode
 
 #: Training episodes' seeds start here (+ 100,000 per stage seed): far from evaluation seeds
@@ -191,18 +192,21 @@ def pretrain(
     stage: Stage,
     log: Callable[[str], None] = print,
     warm: bool = False,
+    rounds_folder: Path | None = None,
 ) -> PretrainResult:
     """Clone the scripted grasp into ``model``'s actor (DAgger), set obs statistics, fit the critic.
 
     ``warm``: the model was warm-started (DAgger fine-tuning): the policy acts from round 0 and the
     observation statistics are kept. Numpy's BLAS runs on one thread meanwhile (rs_panda_grasp/threads.py):
-    the teacher's labels, and so the clone, are then the same on any machine.
+    the teacher's labels, and so the clone, are then the same on any machine. ``rounds_folder``: each
+    finished round is saved there and a later call resumes after the latest (training/dagger_checkpoint.py).
     """
     with single_blas_thread():
-        return _pretrain(model, vecnorm, stage, log, warm)
+        return _pretrain(model, vecnorm, stage, log, warm, rounds_folder)
 
 
-def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Callable[[str], None], warm: bool) -> PretrainResult:
+def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Callable[[str], None], warm: bool,
+              rounds_folder: Path | None) -> PretrainResult:
     cfg: PretrainSection = stage.section("pretrain")
     settings = stage.settings
     mode = squash_mode(stage.config["policy"])
@@ -214,34 +218,34 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
     th.manual_seed(seed)
     options = without_warm_start(settings.env_options)  # the task's own starts, its observation errors
     env = GraspGymEnv(task=settings.env, **options)
-    t0 = time.perf_counter()
-    observations: list[np.ndarray] = []
-    labels: list[np.ndarray] = []
-    rounds: list[dict[str, Any]] = []
-    env_steps = episodes = fresh = 0
-    failed: list[int] = []  # seeds of starts whose last policy-acted episode did not lift
-    last_round_returns: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
+    done = load_round(rounds_folder, policy, vecnorm, rng) if rounds_folder is not None else None
+    t0 = time.perf_counter() - (done.wall_seconds if done else 0.0)
     pool: EpisodeWorkers | None = None
+    finished = False
     try:
-        with th.no_grad():
-            policy.log_std.fill_(cfg.log_std)
-        before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
-        env_steps += before["env_steps"]
-        who_before = "warm-started policy" if warm else "untrained policy"
-        rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
-                       "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
-        log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
+        if done is None:
+            done = DaggerProgress()
+            with th.no_grad():
+                policy.log_std.fill_(cfg.log_std)
+            before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
+            done.env_steps += before["env_steps"]
+            who_before = "warm-started policy" if warm else "untrained policy"
+            done.rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
+                                "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
+            log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
+        else:
+            log(f"  pretrain: resuming after round {done.next_round - 1} of {cfg.rounds} ({rounds_folder})")
         # the grip site's rotation at q0 depends on the arm's joints alone: any reset state gives the same
         nominal = nominal_hand_rotation(env.env)
         sample_action, mean_action = action_sampler(policy), action_mean(policy)
-        if cfg.workers > 1:
+        if cfg.workers > 1 and done.next_round < cfg.rounds:
             pool = EpisodeWorkers(cfg.workers, settings.env, options, cfg.teacher, nominal, gamma)
-        for r in range(cfg.rounds):
+        for r in range(done.next_round, cfg.rounds):
             policy_acts = not (r == 0 and not warm)
             by_mean = policy_acts and r >= cfg.rounds - cfg.mean_rounds
-            seeds = [SEED_BASE + 100_000 * seed + fresh + i for i in range(cfg.episodes_per_round)]
-            fresh += len(seeds)
-            revisits = revisit_seeds(failed, cfg.revisit_failures) if policy_acts else []
+            seeds = [SEED_BASE + 100_000 * seed + done.fresh + i for i in range(cfg.episodes_per_round)]
+            done.fresh += len(seeds)
+            revisits = revisit_seeds(done.failed, cfg.revisit_failures) if policy_acts else []
             seeds += revisits
             normalize = Normalizer.of(vecnorm)
             if pool is not None:
@@ -249,37 +253,41 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
             else:
                 act = policy_action(mean_action if by_mean else sample_action, normalize, mode) if policy_acts else None
                 round_episodes = [collect_episode(env, cfg.teacher, nominal, act, s, gamma) for s in seeds]
-            episodes += len(round_episodes)
-            env_steps += sum(len(e.obs) for e in round_episodes)
+            done.episodes += len(round_episodes)
+            done.env_steps += sum(len(e.obs) for e in round_episodes)
             if policy_acts:
-                failed = update_failed_starts(failed, seeds, [e.success for e in round_episodes])
+                done.failed = update_failed_starts(done.failed, seeds, [e.success for e in round_episodes])
             round_episodes, revisited = round_episodes[: cfg.episodes_per_round], round_episodes[cfg.episodes_per_round :]
             successes = sum(e.success for e in round_episodes)
             revisit_lifts = sum(e.success for e in revisited)
             for part in (round_episodes, revisited):
-                observations.extend(e.obs for e in part)
-                labels.extend(e.labels for e in part)
-            round_obs = [e.obs for e in round_episodes]
-            round_returns = [e.returns for e in round_episodes]
-            data_obs = np.concatenate(observations)
+                done.observations.extend(e.obs for e in part)
+                done.labels.extend(e.labels for e in part)
+            data_obs = np.concatenate(done.observations)
             if not warm:
                 set_obs_statistics(vecnorm, data_obs)
             normed = vecnorm.normalize_obs(data_obs)
-            loss = _fit_actor(policy, normed, np.concatenate(labels), cfg, squash, rng)
+            loss = _fit_actor(policy, normed, np.concatenate(done.labels), cfg, squash, rng)
             who = "script" if not policy_acts else ("policy (mean)" if by_mean else "policy (sampled)")
-            rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
-                           "dataset": len(data_obs), "actor_loss": loss, "revisits": len(revisited), "revisit_lifts": revisit_lifts})
+            done.rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
+                                "dataset": len(data_obs), "actor_loss": loss, "revisits": len(revisited), "revisit_lifts": revisit_lifts})
+            done.last_round_obs = [e.obs for e in round_episodes]
+            done.last_round_returns = [e.returns for e in round_episodes]
+            done.next_round = r + 1
+            done.wall_seconds = time.perf_counter() - t0
+            if rounds_folder is not None:
+                save_round(rounds_folder, done, policy, vecnorm, rng)
             again = f", revisits lifted {revisit_lifts}/{len(revisited)}" if revisited else ""
             log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}{again}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
-            last_round_returns = (round_obs, round_returns)
-        value_obs = vecnorm.normalize_obs(np.concatenate(last_round_returns[0]))
-        value_loss = _fit_critic(policy, value_obs, np.concatenate(last_round_returns[1]).astype(np.float32), cfg, rng)
+        value_obs = vecnorm.normalize_obs(np.concatenate(done.last_round_obs))
+        value_loss = _fit_critic(policy, value_obs, np.concatenate(done.last_round_returns).astype(np.float32), cfg, rng)
         log(f"  pretrain critic: mse {value_loss:.3f} on {len(value_obs):,} returns")
+        finished = True
     finally:
         env.close()
         if pool is not None:
-            pool.close()
-    return PretrainResult(env_steps, episodes, rounds, value_loss, time.perf_counter() - t0)
+            pool.close(stop_now=not finished)
+    return PretrainResult(done.env_steps, done.episodes, done.rounds, value_loss, time.perf_counter() - t0)
 
 
 def write_result(result: PretrainResult, path: Path) -> None:

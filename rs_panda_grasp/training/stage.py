@@ -8,6 +8,7 @@ A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
     progress.csv                   learning curve, one row per ``log_every`` steps (training/progress.py)
     tensorboard/                   SB3's logger in tensorboard format, plus our grasp/* scalars
     pretrain.json                  with pretrain.rounds > 0: the DAgger rounds (training/pretrain.py)
+    pretrain_rounds/round_<r>/     PPO's DAgger after its latest round, until step_0 exists (training/dagger_checkpoint.py)
     checkpoints/step_<N>/          model.zip, vecnormalize.pkl, checkpoint.json (+ replay_buffer.pkl, SAC)
     final/                         the same, at the end of the stage; with ``select: best``, a copy
                                    of the best-evaluated checkpoint (last/ then holds the last
@@ -54,6 +55,7 @@ from rs_panda_grasp.training.checkpoints import (
     step_folder,
 )
 from rs_panda_grasp.training.config import Stage, stage_yaml
+from rs_panda_grasp.training.dagger_checkpoint import FOLDER as DAGGER_FOLDER
 from rs_panda_grasp.training.divergence import (
     DivergenceGuard,
     diverged,
@@ -178,13 +180,17 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
                 from rs_panda_grasp.training.pretrain_sac import pretrain_sac
 
-                clone = pretrain if stage.algo == "ppo" else pretrain_sac
-                result = clone(model, vecnorm, stage, log, warm=ckpt is not None)
+                rounds_folder = stage_dir / DAGGER_FOLDER
+                if stage.algo == "ppo":  # each round saved: a rerun after an interrupt goes on from the latest
+                    result = pretrain(model, vecnorm, stage, log, warm=ckpt is not None, rounds_folder=rounds_folder)
+                else:
+                    result = pretrain_sac(model, vecnorm, stage, log, warm=ckpt is not None)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
                 # step_0 holds the cloned policy (and SAC's buffer of demonstrations): resuming skips
                 # pretraining and selection can pick it
                 save_checkpoint(model, vecnorm, step_folder(stage_dir, 0), wall_offset, stage.algo == "sac" and cfg.save_replay_buffer)
+                shutil.rmtree(rounds_folder, ignore_errors=True)  # step_0 supersedes the rounds
             cloned = stage.section("pretrain").rounds > 0
             origin = f"{ckpt.directory}{' after DAgger on it' if cloned else ''}" if ckpt else ("the cloned script" if cloned else "scratch")
             log(f"  starting from {origin}")
