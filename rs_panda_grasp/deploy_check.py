@@ -9,12 +9,19 @@ re-sampled to the robot's 1 kHz by linear interpolation (the paper's Section 5.4
 joint-velocity controller runs at every 1 ms physics step (``physics_timestep=0.001``). For every
 1 kHz reference the check computes the commanded velocity, acceleration (first difference / 1 ms)
 and jerk (second difference / 1 ms^2) per joint, and reports their maxima against libfranka's
-limits, the share of ticks that violate any, and the task's success. Exit status 1 when a limit
-is violated (0 when none is; 2 for bad input).
+joint-velocity limits, the share of ticks that violate any, and the task's success.
+
+Those references are what the policy outputs, but in training they drive the paper's soft torque
+law, which joints 6-7 (kv 0.5, 0.1) follow only loosely; Franka's velocity interface tracks them
+tightly. So the check also reports the law as the torque interface would take it (libfranka's
+``Torques`` exclude gravity and friction): ``M(q) kv (qdot_ref - qdot) + c(q, qdot)`` per tick, its
+magnitude and rate against Franka's torque limits (:class:`TorqueMonitor`). Exit status 1 when
+either interface's limits are violated (0 when none is; 2 for bad input).
 
 ``--rate-limit`` passes every 1 kHz reference through :class:`RateLimiter`, a limiter in the spirit
-of libfranka's ``limitRate``: jerk, then acceleration, then velocity clipped to the limits given
-the last command, and reports the success the policy keeps under it.
+of libfranka's ``limitRate``: the acceleration bounded so the jerk limit can still brake before the
+velocity limit, then the jerk, then the velocity clipped, given the last command; it reports the
+success the policy keeps under it.
 """
 
 from __future__ import annotations
@@ -26,13 +33,18 @@ from typing import Any
 
 import numpy as np
 
-#: libfranka ``rate_limiting.h`` (Franka Emika Panda), joints 1-7.
-FRANKA_MAX_JOINT_VELOCITY = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])  # rad/s
-FRANKA_MAX_JOINT_ACCELERATION = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])  # rad/s^2
-FRANKA_MAX_JOINT_JERK = np.array([7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0])  # rad/s^3
-#: libfranka's control period (``kDeltaT``), s: the robot takes a command every 1 ms.
-FRANKA_CONTROL_PERIOD = 1e-3
+from rs_panda_grasp.franka import (  # noqa: F401 - re-exported: the check's limits
+    FRANKA_CONTROL_PERIOD,
+    FRANKA_MAX_JOINT_ACCELERATION,
+    FRANKA_MAX_JOINT_JERK,
+    FRANKA_MAX_JOINT_TORQUE,
+    FRANKA_MAX_JOINT_VELOCITY,
+    FRANKA_MAX_TORQUE_RATE,
+)
+
 USAGE_EXIT = 2
+#: Task options the check sets itself: the physics runs at the robot's 1 kHz, the policy at the rate it trained at.
+RATES_FIXED_HERE = ("physics_timestep", "control_freq")
 
 
 @dataclass
@@ -97,13 +109,73 @@ class CommandMonitor:
         }
 
 
+class TorqueMonitor:
+    """What the paper's law would send on libfranka's torque interface, tick by tick: its maxima and violations.
+
+    libfranka's ``Torques`` exclude gravity and friction (the robot adds them), so the command is the
+    law's ``M(q) kv (qdot_ref - qdot) + c(q, qdot)``, computed here from the simulated state (this
+    model's M, armature included). It starts from rest (0 before the first tick), as the robot does.
+    """
+
+    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, n: int = 7) -> None:
+        self.dt = dt
+        self.max_torque = np.zeros(n)
+        self.max_rate = np.zeros(n)
+        self.ticks = 0
+        self.violating_ticks = 0
+        self.reset()
+
+    def reset(self) -> None:
+        self._tau = np.zeros_like(self.max_torque)
+
+    def __call__(self, tau: np.ndarray) -> None:
+        rate = np.abs(tau - self._tau) / self.dt
+        np.maximum(self.max_torque, np.abs(tau), out=self.max_torque)
+        np.maximum(self.max_rate, rate, out=self.max_rate)
+        over = (np.abs(tau) > FRANKA_MAX_JOINT_TORQUE) | (rate > FRANKA_MAX_TORQUE_RATE)
+        self.ticks += 1
+        self.violating_ticks += int(over.any())
+        self._tau = tau.copy()
+
+    def report(self) -> dict[str, Any]:
+        return {
+            "ticks": self.ticks,
+            "violating_ticks": self.violating_ticks,
+            "violating_share": self.violating_ticks / max(self.ticks, 1),
+            "max_torque": self.max_torque.tolist(),
+            "max_torque_rate": self.max_rate.tolist(),
+            "torque_limit": FRANKA_MAX_JOINT_TORQUE.tolist(),
+            "torque_rate_limit": FRANKA_MAX_TORQUE_RATE,
+            "within_limits": bool(np.all(self.max_torque <= FRANKA_MAX_JOINT_TORQUE)
+                                  and np.all(self.max_rate <= FRANKA_MAX_TORQUE_RATE)),
+        }
+
+
+def franka_torque(model: Any, data: Any, law: Any, qdot_ref: np.ndarray, scratch: np.ndarray) -> np.ndarray:
+    """``M(q) kv (qdot_ref - qdot) + c(q, qdot)`` on the arm's joints: the law without gravity and friction."""
+    import mujoco
+
+    scratch[:] = 0.0
+    scratch[law.dof] = law.kv * (qdot_ref - data.qvel[law.dof])
+    inertial = np.zeros(model.nv)
+    mujoco.mj_mulM(model, data, inertial, scratch)
+    gravity = model.opt.gravity.copy()
+    model.opt.gravity[:] = 0.0  # mj_rne without gravity and without qacc: the Coriolis and centrifugal forces alone
+    try:
+        coriolis = np.zeros(model.nv)
+        mujoco.mj_rne(model, data, 0, coriolis)
+    finally:
+        model.opt.gravity[:] = gravity
+    return (inertial + coriolis)[law.dof]
+
+
 class RateLimiter:
     """Clip a 1 kHz velocity command so that jerk, acceleration and velocity stay within the limits.
 
     Like libfranka's ``limitRate`` for joint velocities: from the last command's velocity and
-    acceleration, the jerk that the new command asks for is clipped, then the acceleration it
-    gives, then the velocity. (libfranka also brakes ahead of the velocity limit; at these
-    speeds the policy stays far below it.)
+    acceleration, the acceleration the new command asks for is clipped to the acceleration limit
+    and to what still lets the jerk limit brake before the velocity limit (libfranka brakes
+    ahead too), then to the jerk limit, then the velocity to its limit.
     """
 
     def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, limits: Limits | None = None, n: int = 7) -> None:
@@ -159,17 +231,28 @@ def check(
     policy = load(policy_spec)
     options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
     options.update(env_options or {})
+    for fixed in RATES_FIXED_HERE:
+        if fixed in (env_options or {}):
+            raise ValueError(f"env option {fixed!r} is fixed by the check (1 kHz physics, the policy at its trained rate); leave it out")
     options, _ = split_options(options)  # the task's own starts (a training warm start is a front-end option)
     options["physics_timestep"] = FRANKA_CONTROL_PERIOD
     env_name = env_name or getattr(policy, "env_name", None) or "PandaGraspCube"
     env = make_task(env_name, options)
     monitor = CommandMonitor()
+    torques = TorqueMonitor()
     limiter = RateLimiter() if rate_limit else None
     law = env._law
+    scratch = np.zeros(env.sim.model._model.nv)
 
     def hook(reference: np.ndarray) -> np.ndarray:
         command = limiter(reference) if limiter is not None else reference
         return monitor(command)
+
+    def recording(compute: Any, model: Any) -> Any:
+        def compute_and_record(data: Any, qdot_ref: np.ndarray) -> np.ndarray:
+            torques(franka_torque(model, data, law, qdot_ref, scratch))
+            return compute(data, qdot_ref)
+        return compute_and_record
 
     results = []
     try:
@@ -177,7 +260,9 @@ def check(
             nonlocal law
             law = task._law  # rebuilt at every reset
             law.reference_hook = hook
+            law.compute = recording(law.compute, task.sim.model._model)  # the numpy path's per-tick torques
             monitor.reset()
+            torques.reset()
             if limiter is not None:
                 limiter.reset()
 
@@ -194,17 +279,19 @@ def check(
         "episodes": episodes,
         "seed": seed,
         "rate_limit": rate_limit,
+        "policy_rate_hz": float(env.control_freq),
         "successes": int(sum(results)),
         "success_rate": sum(results) / episodes,
         "commands": commands,
         "within_limits": commands["velocity_ok"] and commands["acceleration_ok"] and commands["jerk_ok"],
+        "torque_interface": torques.report(),
     }
 
 
 def format_result(result: dict[str, Any]) -> str:
     c = result["commands"]
     lines = [
-        f"{result['policy']} on {result['env']} at 1 kHz physics, references re-sampled 250 -> 1000 Hz"
+        f"{result['policy']} on {result['env']} at 1 kHz physics, references re-sampled {result['policy_rate_hz']:g} -> 1000 Hz"
         + (", rate-limited" if result["rate_limit"] else ""),
         f"  success        {result['successes']}/{result['episodes']} (seeds {result['seed']}..{result['seed'] + result['episodes'] - 1})",
         f"  {'joint':<12}" + "".join(f"{j:>10}" for j in range(1, 8)),
@@ -216,6 +303,16 @@ def format_result(result: dict[str, Any]) -> str:
     lines.append(
         f"  ticks violating a limit: {c['violating_ticks']:,} of {c['ticks']:,} ({100 * c['violating_share']:.1f}%) -> "
         + ("within Franka's limits" if result["within_limits"] else "VIOLATES Franka's limits")
+    )
+    t = result["torque_interface"]
+    lines.append("  the law on the torque interface, tau_d = M(q) kv (qdot_ref - qdot) + c(q, qdot) (this model's M):")
+    for name, key, limit in (("|tau| N m", "max_torque", "torque_limit"), ("|dtau| N m/s", "max_torque_rate", "torque_rate_limit")):
+        limits = t[limit] if isinstance(t[limit], list) else [t[limit]] * 7
+        lines.append(f"  {name:<12}" + "".join(f"{v:10.4g}" for v in t[key]))
+        lines.append(f"  {'  limit':<12}" + "".join(f"{v:10.4g}" for v in limits))
+    lines.append(
+        f"  ticks violating a limit: {t['violating_ticks']:,} of {t['ticks']:,} ({100 * t['violating_share']:.1f}%) -> "
+        + ("within Franka's limits" if t["within_limits"] else "VIOLATES Franka's limits")
     )
     return "\n".join(lines)
 
@@ -237,8 +334,12 @@ def main(argv: list[str] | None = None) -> int:
         return USAGE_EXIT
     print(format_result(result))
     if args.json:
-        atomic_write_json(args.json, result, make_parents=True)
-    return 0 if result["within_limits"] else 1
+        try:
+            atomic_write_json(args.json, result, make_parents=True)
+        except OSError as error:  # os.access lets root through where the write then fails (/proc, /sys)
+            print(f"error: {args.json}: {error.strerror or error}", file=sys.stderr)
+            return USAGE_EXIT
+    return 0 if result["within_limits"] and result["torque_interface"]["within_limits"] else 1
 
 
 if __name__ == "__main__":

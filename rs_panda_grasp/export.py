@@ -30,6 +30,7 @@ import numpy as np
 import torch as th
 from torch import nn
 
+from rs_panda_grasp.export_metadata import metadata
 from rs_panda_grasp.files import atomic_file, output_file, output_problem
 from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
 
@@ -130,57 +131,7 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
     rms = vecnorm.obs_rms
     sees = observes_object_orientation(stage_config.get("env_options"))
     module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash, sees).eval()
-    return module, metadata(ckpt.directory, stage_config)
-
-
-def metadata(source: Path, stage_config: dict[str, Any]) -> dict[str, Any]:
-    """What a robot-side user needs to feed the exported file and read its output."""
-    import rs_panda_grasp  # noqa: F401
-    from rs_panda_grasp.gym_env import make_task, split_options
-    from rs_panda_grasp.tasks.base import PAPER_Q0, STATE_DIM, STATE_LAYOUT
-
-    env_name = stage_config.get("env", "PandaGraspCube")
-    options, _ = split_options(stage_config.get("env_options") or {})
-    env = make_task(env_name, options)
-    try:
-        law = env._law
-        info = {
-            "format_version": 1,
-            "source_checkpoint": str(Path(source).resolve()),
-            "algo": stage_config.get("algo"),
-            "input": {
-                "name": "state",
-                "shape": ["batch", STATE_DIM],
-                "dtype": "float32",
-                "layout": {k: [v.start, v.stop] for k, v in STATE_LAYOUT.items()},
-                "frames": "world frame; quaternions (x, y, z, w); velocities of the grip site",
-                "normalisation": "included (the checkpoint's running mean and variance, clipped)",
-                "object_orientation": ("read from the input" if observes_object_orientation(options) else
-                                       "ignored: trained with observe_object_orientation false, the graph feeds the "
-                                       "upright quaternion (0, 0, 0, 1); only the object's position is needed"),
-            },
-            "output": {
-                "name": "action",
-                "shape": ["batch", 8],
-                "range": [-1.0, 1.0],
-                "arm": "entries 0-6: reference joint velocities = action * max_joint_velocity (rad/s)",
-                "max_joint_velocity": law.max_joint_velocity.tolist(),
-                "gripper": "entry 7: absolute finger position command, -1 fully open, +1 fully closed",
-            },
-            "control": {
-                "policy_rate_hz": float(env.control_freq),
-                "physics_rate_hz": 1.0 / env.model_timestep,
-                "reference_interpolation": "linear between policy steps, reaching the new command at the end of the interval",
-                "law": "tau = M(q) kv (qdot_ref - qdot) + c(q, qdot) + g(q) + friction feed-forward",
-                "kv": law.kv.tolist(),
-            },
-            "q0": list(env.initial_qpos.tolist() if hasattr(env, "initial_qpos") else PAPER_Q0),
-            "env": env_name,
-            "env_options": options,
-        }
-    finally:
-        env.close()
-    return info
+    return module, metadata(ckpt.directory, stage_config, float(vecnorm.clip_obs))
 
 
 def export(checkpoint: str | Path, output: str | Path) -> dict[str, Any]:
@@ -283,6 +234,9 @@ def main(argv: list[str] | None = None) -> int:
         meta = export(args.checkpoint, args.output)
     except ExportError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return USAGE_EXIT
+    except OSError as exc:  # a path os.access passed (root) that the write then refused, e.g. under /proc or /sys
+        print(f"error: {args.output}: cannot write there ({exc.strerror or exc})", file=sys.stderr)
         return USAGE_EXIT
     print(f"wrote {args.output} ({meta['format']}) and {args.output}.json from {meta['source_checkpoint']}")
     return 0

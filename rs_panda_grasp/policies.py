@@ -262,7 +262,8 @@ def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bo
     (``json_output`` False: the command writes one JSON per row under its ``--out`` instead)."""
     from rs_panda_grasp.files import output_file
 
-    parser.add_argument("--env", help="task name (default: the policy's training env)")
+    parser.add_argument("--env", help="task name (default: the policy's training env, with its training options; "
+                                      "naming any env, the same one included, starts from that env's defaults)")
     parser.add_argument("--env-option", action="append", metavar="KEY=VALUE",
                         help="task option, repeatable (docs/tasks.md); the value is YAML: 0.02, [0.08,0.08], true")
     parser.add_argument("--episodes", type=int, default=episodes, help=f"deterministic episodes (default {episodes})")

@@ -82,3 +82,64 @@ def test_check_defaults_to_the_held_out_seed():
     from rs_panda_grasp.policies import HELD_OUT_SEED
 
     assert inspect.signature(check).parameters["seed"].default == HELD_OUT_SEED
+
+
+def test_torque_monitor_reports_a_known_step():
+    from rs_panda_grasp.deploy_check import FRANKA_MAX_TORQUE_RATE, TorqueMonitor
+
+    monitor = TorqueMonitor(dt=1e-3)
+    tau = np.zeros(7)
+    tau[0] = 0.5  # 0.5 N m in 1 ms from rest: 500 N m/s, within the 1000 N m/s limit
+    monitor(tau)
+    monitor(tau * 3)  # +1 N m in 1 ms: 1000 N m/s, on the limit
+    r = monitor.report()
+    assert r["max_torque"][0] == pytest.approx(1.5) and r["max_torque_rate"][0] == pytest.approx(1000.0)
+    assert r["within_limits"] and r["violating_ticks"] == 0 and r["torque_rate_limit"] == FRANKA_MAX_TORQUE_RATE
+    monitor(tau * 6)  # +1.5 N m in 1 ms
+    assert not monitor.report()["within_limits"] and monitor.report()["violating_ticks"] == 1
+
+
+def test_franka_torque_is_the_law_without_gravity_and_friction():
+    """At rest with a zero reference it is zero (the robot adds gravity itself); in motion it is
+    M kv (qdot_ref - qdot) plus the bias forces less gravity, and the model's gravity is left as it was."""
+    import mujoco
+
+    from rs_panda_grasp.deploy_check import franka_torque
+    from rs_panda_grasp.gym_env import make_task
+
+    env = make_task("PandaGraspCube", {"joint_noise": 0.02})
+    try:
+        env.reset()
+        model, data, law = env.sim.model._model, env.sim.data._data, env._law
+        scratch = np.zeros(model.nv)
+        gravity = model.opt.gravity.copy()
+        np.testing.assert_allclose(franka_torque(model, data, law, np.zeros(7), scratch), 0.0, atol=1e-9)
+        for _ in range(20):
+            env.step(np.array([0.8, -0.6, 0.5, 0.7, -0.9, 0.6, 0.9, 0.0]))
+        ref = np.full(7, 0.3)
+        tau = franka_torque(model, data, law, ref, scratch)
+        np.testing.assert_array_equal(model.opt.gravity, gravity)
+        at_rest = mujoco.MjData(model)  # gravity alone: the same pose, no velocity
+        at_rest.qpos[:] = data.qpos
+        mujoco.mj_forward(model, at_rest)
+        vec = np.zeros(model.nv)
+        vec[law.dof] = law.kv * (ref - data.qvel[law.dof])
+        inertial = np.zeros(model.nv)
+        mujoco.mj_mulM(model, data, inertial, vec)
+        expected = inertial[law.dof] + data.qfrc_bias[law.dof] - at_rest.qfrc_bias[law.dof]
+        np.testing.assert_allclose(tau, expected, atol=1e-9)
+        assert np.abs(data.qfrc_bias[law.dof] - at_rest.qfrc_bias[law.dof]).max() > 1e-4  # it did move: Coriolis is there
+    finally:
+        env.close()
+
+
+def test_check_reports_the_torque_interface_and_refuses_rate_options():
+    from rs_panda_grasp.deploy_check import check
+
+    result = check("scripted", "PandaGraspCube", {"horizon": 60}, episodes=1)
+    t = result["torque_interface"]
+    assert t["ticks"] == result["commands"]["ticks"] == 60 * 4 and len(t["max_torque"]) == 7
+    assert max(t["max_torque"]) > 0 and result["policy_rate_hz"] == 250
+    for option in ("control_freq", "physics_timestep"):
+        with pytest.raises(ValueError, match=f"'{option}' is fixed by the check"):
+            check("scripted", "PandaGraspCube", {option: 100}, episodes=1)

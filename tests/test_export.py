@@ -112,3 +112,43 @@ def test_video_of_an_exported_policy(stage_dir, tmp_path, offscreen_gl):
     result = record(policy.env_name, policy, tmp_path / "exported.mp4", policy.env_options, width=96, height=64, frame_skip=10)
     frames = iio.imread(tmp_path / "exported.mp4")
     assert result["frames"] == frames.shape[0] == 40 // 10 + 1 and frames.std() > 5
+
+
+def test_metadata_lets_a_robot_side_controller_rebuild_the_state(stage_dir, tmp_path):
+    """From the JSON alone: the grip site's pose follows from link 7's (as a robot's forward kinematics gives it)
+    and gives the state's eef_pos and eef_quat; every block is described; limits and clip are the model's."""
+    import mujoco
+
+    from rs_panda_grasp.gym_env import make_task
+    from rs_panda_grasp.tasks.state import STATE_LAYOUT
+
+    out = tmp_path / "policy.onnx"
+    assert export_main([str(stage_dir), "-o", str(out)]) == 0
+    meta = json.loads((tmp_path / "policy.onnx.json").read_text())
+    assert meta["format_version"] == 2 and meta["input"]["clip"] == 10.0
+    assert list(meta["input"]["blocks"]) == list(STATE_LAYOUT) and all(b["unit"] for b in meta["input"]["blocks"].values())
+    assert meta["frames"]["robot_base_position_m"] == [-0.5, 0.0, 0.912] and meta["frames"]["table_top_z_m"] == 0.8
+    assert meta["joint_limits_rad"][3] == [-3.0718, -0.0698] and meta["start"]["joint_noise"] == 0.02
+    assert meta["control"]["torque_clip"][6] == [-12.0, 12.0] and len(meta["control"]["armature"]) == 7
+    site = meta["frames"]["grip_site_in_link7"]
+    env = make_task("PandaGraspCube", {"joint_noise": 0.02, "horizon": 40})
+    try:
+        env.reset()
+        rng = np.random.default_rng(0)
+        for _ in range(5):
+            env.step(np.concatenate([rng.uniform(-1, 1, 7), [0.0]]))
+        model, data = env.sim.model._model, env.sim.data._data
+        link7 = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "robot0_link7")
+        r7 = data.xmat[link7].reshape(3, 3)
+        x, y, z, w = site["quaternion_xyzw"]
+        r_site = np.zeros(9)
+        mujoco.mju_quat2Mat(r_site, np.array([w, x, y, z]))
+        pos = data.xpos[link7] + r7 @ np.array(site["position_m"])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, (r7 @ r_site.reshape(3, 3)).reshape(-1))  # the sign rule the JSON names
+        state = env.state_vector()
+        eef, eef_quat = STATE_LAYOUT["eef_pos"], STATE_LAYOUT["eef_quat"]
+        np.testing.assert_allclose(pos, state[eef], atol=2e-6)
+        np.testing.assert_allclose([*quat[1:], quat[0]], state[eef_quat], atol=2e-5)
+    finally:
+        env.close()
