@@ -2,7 +2,8 @@
 
 Importing the package registers our composite controller, every task in robosuite's
 env registry (``robosuite.make("PandaGraspCube", robots="Panda")``) and the matching
-gymnasium ids (``gymnasium.make("rs_panda_grasp/PandaGraspCube-v0")``).
+gymnasium ids (``gymnasium.make("rs_panda_grasp/PandaGraspCube-v0")``), for the shipped tasks and
+those of the modules named by entry points or ``$RS_PANDA_GRASP_TASKS`` (``plugins.py``).
 """
 
 from rs_panda_grasp.console import quiet_robosuite
@@ -14,7 +15,9 @@ choose_gl_backend()  # before robosuite/MuJoCo are imported
 from rs_panda_grasp import controllers  # noqa: E402,F401  (registers PAPER_JOINT_VELOCITY)
 from rs_panda_grasp.tasks import TASKS  # noqa: E402,F401  (registers the robosuite envs)
 from rs_panda_grasp.gym_env import GraspGymEnv, register_gymnasium_envs  # noqa: E402
+from rs_panda_grasp.plugins import load_task_plugins  # noqa: E402
 
+load_task_plugins()  # tasks of other packages ($RS_PANDA_GRASP_TASKS, entry points): see plugins.py
 register_gymnasium_envs()
 
 __version__ = "0.1.0"

@@ -176,11 +176,12 @@ class GraspGymEnv(gym.Env):
 
 
 def register_gymnasium_envs() -> list[str]:
-    """Register ``rs_panda_grasp/<Task>-v0`` for every task (idempotent); returns the ids."""
-    from rs_panda_grasp.tasks import TASKS
+    """Register ``rs_panda_grasp/<Task>-v0`` for every grasp task robosuite knows, the shipped ones and any
+    subclass imported so far (idempotent: call it again after defining one); returns the ids."""
+    from rs_panda_grasp.tasks import registered_tasks
 
     ids = []
-    for name in TASKS:
+    for name in sorted(registered_tasks()):
         env_id = f"{NAMESPACE}/{name}-v0"
         if env_id not in gym.registry:
             gym.register(

@@ -8,8 +8,9 @@ base stage starts from scratch with the baseline reward; the redundancy, smoothi
 obstacle stages are the first to weight ``joint_limits``, ``smoothness`` and train on
 ``PandaGraspObstacles``. Sibling runs under ``--runs-root`` (default: RUN_DIR's parent) whose
 names contain ``offset10``, ``offset20``, ``moving``, ``one_shot`` and ``sac`` feed Table 3,
-the one-shot comparison (every ``one_shot`` run, ``report_one_shot``) and the PPO/SAC overlays (with the
-PPO run that learned the SAC run's task, ``report_algorithms``). Anything missing is listed as missing:
+the one-shot comparison (every ``one_shot`` run, ``report_one_shot``) and the learning-curve overlay;
+the PPO/SAC section pairs any two runs that trained PPO and SAC from scratch on one task
+(``report_algorithms``). Anything missing is listed as missing:
 no number is ever filled in.
 """
 

@@ -1,9 +1,10 @@
 """The paper's Figs. 5-6: PPO against SAC on one task, from the sibling runs that trained each from scratch.
 
-The paper's claim is that SAC needs fewer environment steps and PPO less wall-clock. The SAC run
-(a sibling whose name contains ``sac``) is paired with the PPO run that trained on the same task:
-its first stage PPO, from scratch, on the SAC stage's env, without randomised object positions,
-joint noise or an object mix. Curves are the success of training episodes that began at q0
+The paper's claim is that SAC needs fewer environment steps and PPO less wall-clock. The pair
+(:func:`pair_ppo_sac`) is two runs under the runs root, the report's own run among them, whose
+first stages trained from scratch, one with PPO and one with SAC, on the same env and the same
+start distribution (object range, joint noise, object offset, object mix); whatever the runs are
+named. Where no such pair exists the report says why, naming each candidate's task. Curves are the success of training episodes that began at q0
 (``q0_success_rate``: a PPO run with scripted warm starts is judged on the episodes evaluation
 sees), as a rolling mean over :data:`SMOOTHING_EPISODES` episodes.
 """
@@ -17,7 +18,7 @@ from typing import Any
 from rs_panda_grasp.gym_env import split_options
 from rs_panda_grasp.report_cells import DISTRIBUTION_KEYS, evaluate_cell, on_distribution, percent
 from rs_panda_grasp.report_figures import curve_columns, plot_success
-from rs_panda_grasp.report_runs import Run, Stage, load_run, sibling
+from rs_panda_grasp.report_runs import Stage, load_run
 
 #: Episodes per point of the smoothed curves: SAC logs 4 episodes a row, PPO 16.
 SMOOTHING_EPISODES = 100
@@ -25,26 +26,52 @@ SMOOTHING_EPISODES = 100
 SUCCESS_LEVEL = 0.5
 
 
-def _randomised(options: dict[str, Any]) -> bool:
-    return any(options.get(key) not in (None, 0, 0.0, [0.0, 0.0], [0, 0]) for key in DISTRIBUTION_KEYS)
+def _distribution(stage: Stage) -> dict[str, Any]:
+    """The start distribution a stage trained on: the options that make episodes differ (None where off)."""
+    options = stage.config.get("env_options") or {}
+    return {key: value for key in DISTRIBUTION_KEYS if (value := options.get(key)) not in (None, 0, 0.0, [0.0, 0.0], [0, 0])}
 
 
-def same_task_ppo(root: pathlib.Path, sac: Stage, exclude: pathlib.Path) -> Stage | None:
-    """The longest-trained PPO stage under ``root`` that learned the SAC stage's task from scratch."""
-    best: tuple[float, Stage] | None = None
-    for path in sorted(p for p in (root.iterdir() if root.exists() else []) if p.is_dir()):
-        if path.resolve() == exclude.resolve() or path.resolve() == sac.path.parent.resolve():
-            continue
-        run = load_run(path)
-        stage = run.stages[0] if run.stages else None
-        if stage is None or stage.algo != "ppo" or stage.config.get("start_from") or stage.env != sac.env:
-            continue
-        if _randomised(stage.config.get("env_options") or {}):
-            continue
-        steps = float(stage.config.get("timesteps", 0))
-        if best is None or steps > best[0]:
-            best = (steps, stage)
-    return best[1] if best else None
+def _task(stage: Stage) -> str:
+    dist = _distribution(stage)
+    return stage.env + (f" ({', '.join(f'{k} {v}' for k, v in dist.items())})" if dist else " (no randomisation)")
+
+
+def _from_scratch(path: pathlib.Path) -> Stage | None:
+    """The run's first stage, when it trained from scratch."""
+    run = load_run(path)
+    stage = run.stages[0] if run.stages else None
+    return stage if stage is not None and not stage.config.get("start_from") else None
+
+
+def pair_ppo_sac(root: pathlib.Path, run_dir: pathlib.Path) -> tuple[Stage | None, Stage | None, str]:
+    """(PPO stage, SAC stage, why not) for the comparison: first stages from scratch on the same task.
+
+    Preferred: a pair with the report's own run in it, then runs named ``<run>_...``, then the
+    longest-trained PPO stage. The third element says why there is no pair (empty when there is).
+    """
+    paths = sorted({p.resolve() for p in (root.iterdir() if root.exists() else []) if p.is_dir()} | {run_dir.resolve()})
+    firsts = [stage for stage in map(_from_scratch, paths) if stage is not None]
+    own = run_dir.resolve()
+
+    def mine(stage: Stage) -> bool:
+        return stage.path.parent.resolve() == own
+
+    def named_after_mine(stage: Stage) -> bool:
+        return stage.path.parent.name.startswith(run_dir.name + "_")
+
+    sacs = sorted((s for s in firsts if s.algo == "sac"), key=lambda s: (not mine(s), not named_after_mine(s), s.path.parent.name))
+    ppos = [s for s in firsts if s.algo == "ppo"]
+    if not sacs:
+        return None, None, f"no run under {root} whose first stage is SAC from scratch"
+    pairs = [(p, sac) for sac in sacs for p in ppos if p.env == sac.env and _distribution(p) == _distribution(sac)]
+    if pairs:
+        ppo, sac = min(pairs, key=lambda pair: (not any(map(mine, pair)), not any(map(named_after_mine, pair)),
+                                                -float(pair[0].config.get("timesteps", 0)), pair[0].path.parent.name, pair[1].path.parent.name))
+        return ppo, sac, ""
+    candidates = "; ".join(f"{p.path.parent.name}: {_task(p)}" for p in ppos[:4]) or "none"
+    return None, sacs[0], (f"no PPO run from scratch on the task of {sacs[0].path.parent.name}, {_task(sacs[0])}, under {root} "
+                           f"(PPO runs from scratch: {candidates}{'; ...' if len(ppos) > 4 else ''})")
 
 
 def q0_success_curve(rows: list[dict[str, float]], window: int = SMOOTHING_EPISODES) -> list[dict[str, float]]:
@@ -92,17 +119,15 @@ def ppo_against_sac(root: pathlib.Path, run_dir: pathlib.Path, fig_dir: pathlib.
                     lines: list[str], missing: list[str]) -> None:
     """The report's section: both curves against steps and wall-clock, and both final policies evaluated alike."""
     lines += ["## PPO against SAC on the same task (Figs. 5-6)", ""]
-    sac_run: Run | None = sibling(root, "sac", run_dir)
-    sac = sac_run.stages[0] if sac_run and sac_run.stages else None
-    ppo = same_task_ppo(root, sac, run_dir) if sac else None
-    if sac is None or ppo is None:
-        missing.append(f"PPO/SAC comparison: {'a SAC run (*sac*)' if sac is None else 'a PPO run from scratch on ' + sac.env} under {root}")
-        lines += ["missing", ""]
+    ppo, sac, why_not = pair_ppo_sac(root, run_dir)
+    if ppo is None or sac is None:
+        missing.append(f"PPO/SAC comparison: {why_not}")
+        lines += [f"missing: {why_not}", ""]
         return
     pairs = {f"{s.path.parent.name}/{s.name} ({s.algo}{'' if s.final else ', unfinished'})": s for s in (ppo, sac)}
     curves = {label: q0_success_curve(stage.curve()) for label, stage in pairs.items()}
     plot_success(curves, fig_dir / "ppo_vs_sac.png", f"training episodes from q0 that lift, rolling mean of {SMOOTHING_EPISODES}")
-    lines += [f"Both on `{sac.env}` from scratch. Curves: the share of training episodes from q0 that lift, over the last "
+    lines += [f"Both on `{_task(sac)}` from scratch. Curves: the share of training episodes from q0 that lift, over the last "
               f"{SMOOTHING_EPISODES}. Evaluation: the nominal start (one distinct episode) and {episodes} episodes with 2% joint noise, "
               "deterministic policy.", "", "![PPO against SAC](report/ppo_vs_sac.png)", "",
               f"| run | training starts | steps | training wall-clock | steps/s | first at {SUCCESS_LEVEL:.0%} (steps, wall-clock) | "

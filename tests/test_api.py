@@ -67,6 +67,8 @@ def test_bad_inputs_raise_clear_errors(cube_env):
         cube_env.step_vector(np.array([0, 0, np.nan, 0, 0, 0, 0, 0]))
     with pytest.raises(TypeError, match="unknown option.*'cube_colour'"):
         robosuite.make("PandaGraspCube", robots="Panda", cube_colour="red")
+    with pytest.raises(TypeError, match="unknown option.*'initialization_noise'"):  # the task's joint_noise replaces it
+        robosuite.make("PandaGraspCube", robots="Panda", initialization_noise=None)
     with pytest.raises(ValueError, match="robots='Panda'"):
         robosuite.make("PandaGraspCube", robots="Sawyer")
     with pytest.raises(ValueError, match="unknown reward term 'lift_sucess'"):

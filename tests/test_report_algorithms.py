@@ -10,7 +10,7 @@ import imageio.v3 as iio
 import pytest
 import yaml
 
-from rs_panda_grasp.report_algorithms import final_steps, first_reaching, ppo_against_sac, q0_success_curve, same_task_ppo
+from rs_panda_grasp.report_algorithms import final_steps, first_reaching, pair_ppo_sac, ppo_against_sac, q0_success_curve
 from rs_panda_grasp.report_runs import load_run
 
 COLUMNS = ["timesteps", "wall_seconds", "episodes", "mean_return", "success_rate", "q0_episodes", "q0_success_rate"]
@@ -43,9 +43,27 @@ def runs(tmp_path):
 
 
 def test_pairs_sac_with_the_ppo_run_that_learned_its_task_from_scratch(runs):
-    sac = load_run(runs / "sac_base_sbx").stages[0]
-    chosen = same_task_ppo(runs, sac, runs / "recommended")
-    assert chosen is not None and chosen.path.parent.name == "practical"
+    ppo, sac, why_not = pair_ppo_sac(runs, runs / "recommended")
+    assert ppo.path.parent.name == "practical" and sac.path.parent.name == "sac_base_sbx" and why_not == ""
+
+
+def test_pairs_by_task_whatever_the_names_and_prefers_the_reports_own_run(runs):
+    """A randomised SAC run (named without "sac") pairs with the randomised PPO run, not with the first SAC
+    folder by name; reported from the randomised PPO run itself, that run is the PPO side."""
+    jitter = {"env": "PandaGraspCube", "env_options": {"horizon": 600, "object_xy_range": [0.08, 0.08]}, "algo": "sac", "timesteps": 40}
+    _stage(runs, "off_policy_jitter", jitter, [[10, 100.0, 4, 0, 0.0, 4, 0.0]])
+    ppo, sac, _ = pair_ppo_sac(runs, runs / "robust")
+    assert (ppo.path.parent.name, sac.path.parent.name) == ("robust", "off_policy_jitter")
+    ppo, sac, _ = pair_ppo_sac(runs, runs / "practical")
+    assert (ppo.path.parent.name, sac.path.parent.name) == ("practical", "sac_base_sbx")
+
+
+def test_without_a_pair_the_reason_names_each_task(runs):
+    (runs / "practical" / "base" / "stage.yaml").unlink()  # the only PPO run on the SAC run's task
+    ppo, sac, why_not = pair_ppo_sac(runs, runs / "recommended")
+    assert ppo is None and sac.path.parent.name == "sac_base_sbx"
+    assert "the task of sac_base_sbx, PandaGraspCube (no randomisation)" in why_not
+    assert "robust: PandaGraspCube (object_xy_range [0.08, 0.08])" in why_not and "moving: PandaGraspMovingCube" in why_not
 
 
 def test_curve_is_a_rolling_mean_over_q0_episodes_and_reports_its_first_crossing():
@@ -76,7 +94,8 @@ def test_section_says_what_is_missing(tmp_path):
     lines: list[str] = []
     missing: list[str] = []
     ppo_against_sac(tmp_path, tmp_path / "recommended", tmp_path, 5, 1, lines, missing)
-    assert lines[-2:] == ["missing", ""] and "a SAC run" in missing[0]
+    assert lines[-2] == f"missing: no run under {tmp_path} whose first stage is SAC from scratch" and lines[-1] == ""
+    assert missing == [f"PPO/SAC comparison: no run under {tmp_path} whose first stage is SAC from scratch"]
 
 
 def test_the_table_says_from_which_step_the_handed_on_weights_are(runs):

@@ -38,7 +38,8 @@ TABLE_EDGE_MARGIN = 0.05
 PASSTHROUGH = frozenset(
     name
     for name in inspect.signature(ManipulationEnv.__init__).parameters
-    if name not in {"self", "robots", "controller_configs", "gripper_types", "base_types", "env_configuration"}
+    # the task sets these itself; robosuite's initialization_noise is replaced by the task's joint_noise
+    if name not in {"self", "robots", "controller_configs", "gripper_types", "base_types", "env_configuration", "initialization_noise"}
 )
 
 
