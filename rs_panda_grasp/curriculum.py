@@ -275,6 +275,32 @@ def _plain(text: str) -> str:
     return re.sub(r":\w+:`([^`]+)`", r"\1", text).replace("``", "")
 
 
+#: Task options that set where episodes start: a fine-tune that leaves them out trains on the fixed start.
+START_DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
+
+
+def start_distribution_notes(cur: Curriculum) -> list[str]:
+    """A note per stage that drops or changes a randomisation of the stage it starts from.
+
+    Why: a stage's options come from ``defaults`` and the stage itself, never from its ``start_from``
+    stage, so randomisation written in a base stage alone is silently absent from its fine-tunes.
+    Often meant (Table 3 moves the cube), so a note, not an error.
+    """
+    by_name = {stage.name: stage for stage in cur.stages}
+    notes = []
+    for stage in cur.stages:
+        start = by_name.get(stage.start_stage or "")
+        if start is None:
+            continue
+        mine, theirs = stage.settings.env_options, start.settings.env_options
+        differ = [f"{key} {mine.get(key)!r} (its start {theirs.get(key)!r})" for key in START_DISTRIBUTION_KEYS
+                  if theirs.get(key) not in (None, 0, 0.0, [0, 0], [0.0, 0.0]) and mine.get(key) != theirs.get(key)]
+        if differ:
+            notes.append(f"note: stage {stage.name!r} starts episodes otherwise than {start.name!r}, which it starts from: "
+                         f"{'; '.join(differ)}. Options come from defaults and the stage itself, not from start_from")
+    return notes
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.curriculum", description=_plain(__doc__.split("\n\n")[1]))
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
@@ -297,8 +323,10 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT
+    for note in start_distribution_notes(cur):
+        print(note)
     if args.check:
-        print(f"{cur.path}: ok, {len(cur.stages)} stages -> {args.runs_dir / cur.run}")
+        print(f"{cur.path}: ok, {len(cur.stages)} stage{'s' if len(cur.stages) != 1 else ''} -> {args.runs_dir / cur.run}")
         return 0
     if args.reselect:
         return reselect(cur, args.runs_dir)

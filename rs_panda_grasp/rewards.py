@@ -15,6 +15,7 @@ is -1 on contact and its weight is the paper's 5.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 
 import numpy as np
@@ -154,6 +155,13 @@ PENALTY_WEIGHTS: dict[str, float] = {"joint_limits": 1.0, "smoothness": 1.0, "co
 TERM_NAMES: tuple[str, ...] = tuple(TERM_PHASE)
 
 
+def yaml_number_hint(value: object) -> str:
+    """For a string that YAML 1.1 did not read as a number (``1e-3``: no dot), how to write it; else ""."""
+    if isinstance(value, str) and re.fullmatch(r"[-+]?[0-9]+[eE][-+]?[0-9]+", value):
+        return f" (YAML reads {value} as a string; write it with a dot, e.g. {value.replace('e', '.0e', 1).replace('E', '.0E', 1)})"
+    return ""
+
+
 def validate_weights(weights: Mapping[str, float]) -> dict[str, float]:
     """Check a ``reward`` mapping: known term names and finite numeric weights."""
     if not isinstance(weights, Mapping):
@@ -163,7 +171,7 @@ def validate_weights(weights: Mapping[str, float]) -> dict[str, float]:
         if name not in TERM_PHASE:
             raise ValueError(f"unknown reward term {name!r}; valid terms: {', '.join(TERM_NAMES)}")
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight):
-            raise ValueError(f"reward weight for {name!r} must be a finite number, got {weight!r}")
+            raise ValueError(f"reward weight for {name!r} must be a finite number, got {weight!r}{yaml_number_hint(weight)}")
         out[name] = float(weight)
     return out
 

@@ -930,3 +930,20 @@ def test_a_checkpoint_start_is_compared_as_a_path_not_as_text(tiny_run, tmp_path
     assert main([str(other), "--runs-dir", str(runs), "--no-progress"]) == 2
     err = capsys.readouterr().err
     assert "differs from" in err and "start_from" in err
+
+
+def test_check_notes_a_fine_tune_that_drops_its_starts_randomisation(tmp_path, capsys):
+    """Options come from defaults and the stage, not from start_from: randomisation written in the base stage
+    alone is absent from its fine-tune, and --check says so (a note: moving the cube, Table 3, is meant)."""
+    config = {"run": "drop", "defaults": {"env_options": {"horizon": 50}},
+              "stages": [{"name": "base", "timesteps": 100, "env_options": {"joint_noise": 0.02, "object_xy_range": [0.08, 0.08]}},
+                         {"name": "tuned", "start_from": "base", "timesteps": 100, "env_options": {"joint_noise": 0.02}},
+                         {"name": "wider", "start_from": "tuned", "timesteps": 100,
+                          "env_options": {"joint_noise": 0.02, "object_xy_range": [0.1, 0.1]}}]}
+    path = write_config(tmp_path, config)
+    assert main([str(path), "--runs-dir", str(tmp_path / "runs"), "--check"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    notes = [line for line in out if line.startswith("note:")]
+    assert notes == ["note: stage 'tuned' starts episodes otherwise than 'base', which it starts from: object_xy_range None "
+                     "(its start [0.08, 0.08]). Options come from defaults and the stage itself, not from start_from"]
+    assert out[-1].endswith(": ok, 3 stages -> " + str(tmp_path / "runs" / "drop"))  # adding randomisation is no note

@@ -149,6 +149,8 @@ def test_reward_mapping_validation():
         R.validate_weights({"smoothness": float("inf")})
     with pytest.raises(ValueError, match="weight for 'collision'"):
         R.validate_weights({"collision": True})
+    with pytest.raises(ValueError, match=r"got '1e-3' \(YAML reads 1e-3 as a string; write it with a dot, e.g. 1.0e-3\)"):
+        R.validate_weights({"smoothness": "1e-3"})
     with pytest.raises(ValueError, match="weight for 'joint_limits'"):
         R.validate_weights({"joint_limits": "1"})
     with pytest.raises(TypeError, match="mapping"):

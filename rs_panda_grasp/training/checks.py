@@ -9,6 +9,8 @@ from typing import Any
 
 import yaml
 
+from rs_panda_grasp.rewards import yaml_number_hint
+
 Check = Callable[[Any], "str | None"]
 
 
@@ -138,9 +140,7 @@ def type_problem(value: Any, check: Check) -> str | None:
     problem = check(value)
     if problem is None:
         return None
-    hint = ""
-    if isinstance(value, str) and re.fullmatch(r"[-+]?[0-9]+[eE][-+]?[0-9]+", value):
-        hint = f" (YAML reads {value} as a string; write it with a dot, e.g. {value.replace('e', '.0e', 1)})"
+    hint = yaml_number_hint(value)
     if isinstance(value, Mapping) and "(got " in problem:  # the problem names the entry: not the whole mapping again
         return f"expected {problem}"
     return f"expected {problem}, got {type(value).__name__} {value!r}{hint}"
