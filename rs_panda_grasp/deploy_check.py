@@ -1,7 +1,7 @@
 """Run a policy in simulation the way a real Panda would, and check its commands against Franka's limits.
 
     python -m rs_panda_grasp.deploy_check POLICY [--env NAME] [--env-option key=value ...]
-        [--episodes 20] [--seed 424242] [--rate-limit] [--json out.json]
+        [--episodes 20] [--seed 424242] [--rate-limit] [--perturb key=value ...] [--json out.json]
 
 POLICY is an exported file (``.onnx``/``.pt`` from :mod:`rs_panda_grasp.export`), a checkpoint, or
 ``scripted``. The policy acts at 250 Hz as in training; its joint-velocity references are
@@ -217,17 +217,24 @@ def check(
     episodes: int = 20,
     seed: int = 424242,  # policies.HELD_OUT_SEED, written out to keep this module's import light (tested equal)
     rate_limit: bool = False,
+    perturbations: dict | None = None,
 ) -> dict[str, Any]:
-    """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics."""
+    """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics.
+
+    ``perturbations``: a real cell's departures by name, as ``evaluate --perturb`` takes them
+    (:mod:`rs_panda_grasp.perturbations`: latency, sensing errors, mass, friction).
+    """
     import torch
 
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.gym_env import make_task, split_options
+    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import check_episode_counts, load
     from rs_panda_grasp.rollout import run_episode
 
     torch.set_num_threads(1)
     check_episode_counts(episodes)
+    perturb = Perturbations.parse(perturbations)
     policy = load(policy_spec)
     options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
     options.update(env_options or {})
@@ -237,7 +244,9 @@ def check(
     options, _ = split_options(options)  # the task's own starts (a training warm start is a front-end option)
     options["physics_timestep"] = FRANKA_CONTROL_PERIOD
     env_name = env_name or getattr(policy, "env_name", None) or "PandaGraspCube"
+    perturb.check_hard_reset(bool(options.get("hard_reset", False)))
     env = make_task(env_name, options)
+    perturb.apply_dynamics(env)
     monitor = CommandMonitor()
     torques = TorqueMonitor()
     limiter = RateLimiter() if rate_limit else None
@@ -267,7 +276,7 @@ def check(
                 limiter.reset()
 
         for i in range(episodes):
-            results.append(run_episode(env, policy, seed + i, on_start=on_start).success)
+            results.append(run_episode(env, perturb.wrap(policy, seed + i), seed + i, on_start=on_start).success)
     finally:
         law.reference_hook = None
         env.close()
@@ -279,6 +288,7 @@ def check(
         "episodes": episodes,
         "seed": seed,
         "rate_limit": rate_limit,
+        "perturbations": perturb.as_dict(),
         "policy_rate_hz": float(env.control_freq),
         "successes": int(sum(results)),
         "success_rate": sum(results) / episodes,
@@ -292,7 +302,8 @@ def format_result(result: dict[str, Any]) -> str:
     c = result["commands"]
     lines = [
         f"{result['policy']} on {result['env']} at 1 kHz physics, references re-sampled {result['policy_rate_hz']:g} -> 1000 Hz"
-        + (", rate-limited" if result["rate_limit"] else ""),
+        + (", rate-limited" if result["rate_limit"] else "")
+        + "".join(f", {k}={v}" for k, v in result.get("perturbations", {}).items()),
         f"  success        {result['successes']}/{result['episodes']} (seeds {result['seed']}..{result['seed'] + result['episodes'] - 1})",
         f"  {'joint':<12}" + "".join(f"{j:>10}" for j in range(1, 8)),
     ]
@@ -325,10 +336,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("policy", help="exported .onnx/.pt, a checkpoint, or scripted")
     add_rollout_arguments(parser, episodes=20, seed=HELD_OUT_SEED)
     parser.add_argument("--rate-limit", action="store_true", help="apply a libfranka-style rate limiter to the 1 kHz references")
+    parser.add_argument("--perturb", action="append", metavar="KEY=VALUE",
+                        help="a departure from the training cell, repeatable, as evaluate takes it (e.g. action_delay=5: 20 ms of latency)")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     args = parser.parse_args(argv)
     try:
-        result = check(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.rate_limit)
+        result = check(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.rate_limit,
+                       parse_env_options(args.perturb, what="perturbation"))
     except (FileNotFoundError, ValueError, TypeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return USAGE_EXIT

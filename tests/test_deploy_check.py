@@ -143,3 +143,17 @@ def test_check_reports_the_torque_interface_and_refuses_rate_options():
     for option in ("control_freq", "physics_timestep"):
         with pytest.raises(ValueError, match=f"'{option}' is fixed by the check"):
             check("scripted", "PandaGraspCube", {option: 100}, episodes=1)
+
+
+def test_check_runs_a_real_cells_departures_as_evaluate_does():
+    """A 20 ms delay is what evaluate's --perturb gives: the scripted grasp, which lifts on time, then misses."""
+    from rs_panda_grasp.deploy_check import check
+    from rs_panda_grasp.evaluate import evaluate
+
+    on_time = check("scripted", "PandaGraspCube", {}, episodes=1)
+    late = check("scripted", "PandaGraspCube", {}, episodes=1, perturbations={"action_delay": 5})
+    assert late["perturbations"] == {"action_delay": 5} and on_time["perturbations"] == {}
+    assert on_time["successes"] == 1 and late["successes"] == 0
+    assert evaluate("scripted", "PandaGraspCube", {}, episodes=1, workers=1, perturbations={"action_delay": 5})["successes"] == 0
+    with pytest.raises(ValueError, match="unknown perturbation"):
+        check("scripted", "PandaGraspCube", {}, episodes=1, perturbations={"action_dela": 5})
