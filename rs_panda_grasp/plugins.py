@@ -45,10 +45,11 @@ def listed_modules() -> list[tuple[str, str]]:
 
 def load_task_plugins() -> list[str]:
     """Import every listed task module (their ``PandaGraspEnv`` subclasses then register); returns their names."""
-    if "" not in sys.path and os.getcwd() not in sys.path:
+    listed = listed_modules()
+    if any(where == f"${MODULES_ENV}" for _, where in listed) and "" not in sys.path and os.getcwd() not in sys.path:
         sys.path.append(os.getcwd())  # `python -m` puts the current folder first already; a console script does not
     loaded = []
-    for module, where in listed_modules():
+    for module, where in listed:
         try:
             importlib.import_module(module)
         except Exception as error:  # noqa: BLE001 - any failure of the user's module is reported the same way
