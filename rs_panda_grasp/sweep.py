@@ -13,8 +13,16 @@ paths, e.g. a shared file system). Rerunning after an interruption skips finishe
 within a seed finished stages, and resumes unfinished stages from their latest checkpoints.
 
 At the end ``runs/<run>/aggregate.json`` and ``aggregate.md`` hold, per stage, the deterministic
-evaluation success of every seed (its ``eval.json``), their mean with a 95% t-interval across
-seeds, and ``aggregate_<stage>.png`` the training success curve, mean and band (min-max) over seeds.
+evaluation success of every seed found under ``runs/<run>/seed_*`` (its ``eval.json``), their mean
+with a 95% t-interval across seeds, and ``aggregate_<stage>.png`` the training success curve, mean
+and band (min-max) over seeds. Those evaluations are the stages' own (``eval_episodes`` episodes from
+seed k + 10,000, so neighbouring seeds share most starts): for a held-out comparison evaluate every
+seed's stage on the same episodes (``evaluate ... --seed 424242 --json``). Seeds go to ``seed_<k>/``,
+seed 0 included; the curriculum runner without ``--seed`` writes the run's top level instead.
+
+Ctrl-C cancels every running seed gently (a ``KeyboardInterrupt`` inside its task, which Ray's
+workers, in their own process groups, would otherwise never see): each saves a checkpoint as the
+curriculum runner's Ctrl-C does, and the rerun resumes it. Exit status 130.
 """
 
 from __future__ import annotations
@@ -55,6 +63,47 @@ def mean_interval(values: list[float]) -> tuple[float, float, float]:
     sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
     half = t_quantile(n - 1) * sd / math.sqrt(n)
     return mean, max(0.0, mean - half), min(1.0, mean + half)
+
+
+#: The exit status of a sweep stopped by Ctrl-C (as the curriculum runner's: 128 + SIGINT).
+INTERRUPTED_EXIT = 130
+#: How long a stopped sweep waits for its running seeds to save their checkpoints (s).
+STOP_WAIT_SECONDS = 300
+
+
+def failure_line(exc: BaseException) -> str:
+    """One line for a seed's failure: the task's own exception if it raised one, else what Ray says."""
+    cause = getattr(exc, "cause", None)
+    for error in (cause, exc):
+        if error is not None:
+            text = str(error).strip()
+            return f"{type(error).__name__}: {text.splitlines()[0]}" if text else type(error).__name__
+    return type(exc).__name__
+
+
+def stop_gracefully(ray: Any, pending: dict) -> None:
+    """Ctrl-C: Ray's workers are in their own process groups and never see it. Cancel each running seed the
+    gentle way (a KeyboardInterrupt inside it, so its stage checkpoints as the curriculum runner's Ctrl-C
+    does), wait for them, and say how to go on. A second Ctrl-C stops at once, losing what was unsaved."""
+    print(f"\ninterrupted: asking seed(s) {', '.join(str(s) for s in pending.values())} to save a checkpoint "
+          "(Ctrl-C again to stop at once)", file=sys.stderr, flush=True)
+    for ref in pending:
+        ray.cancel(ref, force=False)
+    try:
+        ray.wait(list(pending), num_returns=len(pending), timeout=STOP_WAIT_SECONDS)
+    except KeyboardInterrupt:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+    print("interrupted; rerun the same command to resume each seed from its latest checkpoint", file=sys.stderr, flush=True)
+
+
+def seeds_on_disk(run_dir: Path, stages: list[str]) -> set[int]:
+    """The seeds whose ``seed_<k>/`` folder holds an evaluated stage of ``stages``."""
+    found = set()
+    for folder in run_dir.glob("seed_*"):
+        if folder.name[5:].isdigit() and any((folder / name / "eval.json").is_file() for name in stages):
+            found.add(int(folder.name[5:]))
+    return found
 
 
 def seed_done(run_dir: Path, seed: int, stages: list[str]) -> bool:
@@ -181,28 +230,37 @@ def main(argv: list[str] | None = None) -> int:
             os.environ.setdefault("RAY_ACCEPT_LOCAL_CLUSTER_WITHOUT_ADDRESS", "1")
             ray.init(address=args.address, include_dashboard=False, logging_level="WARNING", log_to_driver=True)
         try:
+            if args.address is None and ray.cluster_resources().get("CPU", 0.0) < args.cpus_per_trial:
+                print(f"--cpus-per-trial {args.cpus_per_trial:g}: this machine's Ray has {ray.cluster_resources().get('CPU', 0.0):g} CPUs; "
+                      "no seed could ever start", file=sys.stderr)
+                return USAGE_EXIT
             task = ray.remote(num_cpus=args.cpus_per_trial)(_run_seed)
             pending = {task.remote(str(Path(args.config).resolve()), seed, str(args.runs_dir.resolve()), args.stages): seed for seed in todo}
             print(f"{len(pending)} seed(s) submitted to Ray: {', '.join(map(str, todo))}", flush=True)
             failed = []
-            while pending:
-                ready, _ = ray.wait(list(pending), num_returns=1)
-                seed = pending.pop(ready[0])
-                try:
-                    result = ray.get(ready[0])
-                    summary = ", ".join(f"{k} {100 * v:.0f}%" for k, v in result["stages"].items()) or "nothing left to train"
-                    print(f"seed {seed}: done in {result['seconds']:.0f} s ({summary})", flush=True)
-                except ray.exceptions.RayTaskError as exc:
-                    failed.append(seed)
-                    print(f"seed {seed}: failed: {str(exc.cause).splitlines()[0] if exc.cause else exc}", file=sys.stderr, flush=True)
+            try:
+                while pending:
+                    ready, _ = ray.wait(list(pending), num_returns=1)
+                    seed = pending.pop(ready[0])
+                    try:
+                        result = ray.get(ready[0])
+                        summary = ", ".join(f"{k} {100 * v:.0f}%" for k, v in result["stages"].items()) or "nothing left to train"
+                        print(f"seed {seed}: done in {result['seconds']:.0f} s ({summary})", flush=True)
+                    except ray.exceptions.RayError as exc:  # the task's own error, a crashed worker, lost memory...
+                        failed.append(seed)
+                        print(f"seed {seed}: failed: {failure_line(exc)}", file=sys.stderr, flush=True)
+            except KeyboardInterrupt:
+                stop_gracefully(ray, pending)
+                return INTERRUPTED_EXIT
         finally:
             if started:
                 ray.shutdown()
         if failed:
             return 1
     if not args.no_aggregate:
-        aggregate(run_dir, sorted(args.seeds), names)
-        print(f"wrote {run_dir / 'aggregate.md'} and {run_dir / 'aggregate.json'}")
+        seeds = sorted(set(args.seeds) | seeds_on_disk(run_dir, names))  # a later sweep of a few seeds keeps the others
+        aggregate(run_dir, seeds, names)
+        print(f"wrote {run_dir / 'aggregate.md'} and {run_dir / 'aggregate.json'} (seeds {', '.join(map(str, seeds))})")
     return 0
 
 

@@ -36,6 +36,9 @@ def test_two_seed_sweep_on_local_ray(tmp_path, capsys):
     assert main([str(config), "--seeds", "0", "1", "--runs-dir", str(runs)]) == 0  # nothing left: Ray not even started
     out = capsys.readouterr().out
     assert "seed 0: every stage done, skipping" in out and "seed 1: every stage done, skipping" in out
+    assert main([str(config), "--seeds", "1", "--runs-dir", str(runs)]) == 0  # a sweep of one seed keeps the other's rows
+    agg = json.loads((runs / "sweepy" / "aggregate.json").read_text())
+    assert agg["seeds"] == [0, 1] and set(agg["stages"]["tuned"]["success_rate"]) == {"0", "1"}
 
 
 def test_bad_config_is_rejected_before_ray_starts(tmp_path, capsys):
@@ -58,3 +61,57 @@ def test_mean_interval():
     mean, lo, hi = mean_interval([0.9, 1.0])
     assert mean == pytest.approx(0.95) and lo < 0.95 < hi == 1.0
     assert mean_interval([1.0, 1.0, 1.0])[1:] == (1.0, 1.0)
+
+
+def test_ctrl_c_checkpoints_each_running_seed_and_the_rerun_resumes(tmp_path):
+    """A terminal's Ctrl-C never reaches Ray's workers (their own process groups): the sweep cancels each
+    running seed gently, so its stage saves a checkpoint as the curriculum runner's Ctrl-C does; exit 130,
+    one line of advice, no traceback; the rerun resumes from that checkpoint."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    config = {**TINY, "run": "stopped", "defaults": {**TINY["defaults"], "checkpoint_every": 1_000_000, "log_every": 80},
+              "stages": [{"name": "base", "timesteps": 4000}]}
+    path = tmp_path / "stopped.yaml"
+    path.write_text(yaml.safe_dump(config))
+    runs = tmp_path / "runs"
+    stage = runs / "stopped" / "seed_3" / "base"
+    cmd = [sys.executable, "-m", "rs_panda_grasp.sweep", str(path), "--seeds", "3", "--runs-dir", str(runs)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 600
+        while not ((stage / "progress.csv").is_file() and len((stage / "progress.csv").read_text().splitlines()) > 3):
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()[0] if proc.poll() is not None else "timeout"
+            time.sleep(0.5)
+        os.killpg(proc.pid, signal.SIGINT)
+        out, _ = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, out
+    assert "Traceback" not in out and "rerun the same command to resume each seed" in out, out
+    saved = sorted(int(p.name[5:]) for p in (stage / "checkpoints").glob("step_*"))
+    assert saved and 0 < saved[-1] < 4000, saved
+    assert main([str(path), "--seeds", "3", "--runs-dir", str(runs), "--no-aggregate"]) == 0
+    assert json.loads((stage / "final" / "checkpoint.json").read_text())["num_timesteps"] == 4000
+
+
+def test_failure_lines_name_the_error_even_without_a_message():
+    from rs_panda_grasp.sweep import failure_line
+
+    class Crashed(Exception):
+        cause = None
+
+    assert failure_line(Crashed("worker died\nmore detail")) == "Crashed: worker died"
+    wrapped = Crashed("ray's wrapper")
+    wrapped.cause = AssertionError()
+    assert failure_line(wrapped) == "AssertionError"
+
+
+def test_more_cpus_per_seed_than_the_machine_has_is_refused(tmp_path, capsys):
+    config = tmp_path / "sweepy.yaml"
+    config.write_text(yaml.safe_dump(TINY))
+    assert main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs"), "--cpus-per-trial", "999"]) == 2
+    assert "--cpus-per-trial 999: this machine's Ray has" in capsys.readouterr().err
