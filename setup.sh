@@ -8,11 +8,12 @@ PY="${PYTHON:-python3}"
 STAMP=.venv/.rs_panda_grasp-setup
 HASH="$(cat setup.cfg pyproject.toml setup.sh | sha256sum | cut -d' ' -f1)"
 if [ ! -f "$STAMP" ] || [ "$(cat "$STAMP")" != "$HASH" ]; then
-  # torch first: a bare requirement would pull a multi-GB CUDA build. 2.13.0 CPU lies on
-  # this kind of machine's disk; elsewhere take PyTorch's CPU index.
+  # torch first, from PyTorch's CPU index: PyPI's Linux wheel is the multi-GB CUDA build. Offline
+  # (this kind of machine keeps 2.13.0 CPU on disk, found through pip's find-links) the configured
+  # index serves it; an unreachable CPU index fails fast and falls back to that.
   if ! .venv/bin/python -c "import torch" 2>/dev/null; then
-    .venv/bin/pip install -q torch==2.13.0 2>/dev/null \
-      || .venv/bin/pip install -q torch --index-url https://download.pytorch.org/whl/cpu
+    .venv/bin/pip install -q --retries 0 --timeout 10 torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu 2>/dev/null \
+      || .venv/bin/pip install -q torch==2.13.0
   fi
   .venv/bin/pip install -q -e ".[test,sbx]"   # sbx: SAC on JAX, which tests/test_sac_sbx.py covers
   echo "$HASH" > "$STAMP"
