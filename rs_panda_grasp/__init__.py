@@ -17,8 +17,8 @@ from rs_panda_grasp.tasks import TASKS  # noqa: E402,F401  (registers the robosu
 from rs_panda_grasp.gym_env import GraspGymEnv, register_gymnasium_envs  # noqa: E402
 from rs_panda_grasp.plugins import load_task_plugins  # noqa: E402
 
-load_task_plugins()  # tasks of other packages ($RS_PANDA_GRASP_TASKS, entry points): see plugins.py
-register_gymnasium_envs()
-
 __version__ = "0.1.0"
 __all__ = ["GraspGymEnv", "TASKS", "register_gymnasium_envs"]
+
+load_task_plugins()  # tasks of other packages ($RS_PANDA_GRASP_TASKS, entry points): see plugins.py
+register_gymnasium_envs()

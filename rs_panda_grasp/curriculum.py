@@ -330,14 +330,17 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.reselect:
         return reselect(cur, args.runs_dir)
+    from rs_panda_grasp.processes import quiet_forkserver
+    from rs_panda_grasp.training.dagger_checkpoint import DaggerRoundError
     from rs_panda_grasp.training.divergence import TrainingDiverged
 
+    quiet_forkserver()  # now, not when the first worker pool starts mid-run: a Ctrl-C in its start-up would be lost
     try:
         run_curriculum(cur, args.runs_dir, progress=not args.no_progress)
     except KeyboardInterrupt:
         print("\ninterrupted; rerun the same command to resume from the latest checkpoint", file=sys.stderr)
         return 130
-    except (TrainingDiverged, FolderBusy) as exc:
+    except (TrainingDiverged, FolderBusy, DaggerRoundError) as exc:
         print(exc, file=sys.stderr)
         return 1
     return 0

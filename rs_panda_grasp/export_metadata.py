@@ -39,7 +39,7 @@ BLOCKS = {
                       "branches): compute it with the same function from the measured rotation"),
     "eef_linvel": ("m/s", "grip site linear velocity, world frame"),
     "eef_angvel": ("rad/s", "grip site angular velocity, world frame"),
-    "object_pos": ("m", "object body origin, world frame (the cube's centre)"),
+    "object_pos": ("m", "object body origin, world frame (a box's or cylinder's centre; the screwdriver's body frame)"),
     "object_quat": ("1", "object orientation, world frame, (x, y, z, w); (0, 0, 0, 1) at rest as placed; "
                          "keep the hemisphere of the previous reading"),
     "gripper_to_object_pos": ("m", "eef_pos - object_pos"),
@@ -85,6 +85,10 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
         inertia = np.zeros((model.nv, model.nv))
         mujoco.mj_fullM(model, inertia, at_q0.qM)
         armature_share = (model.dof_armature[arm_dofs] / np.diag(inertia)[arm_dofs]).round(3).tolist()
+        travel = float(np.abs(model.actuator_ctrlrange[fingers]).max()) if fingers else float("nan")
+        finger_force = float(np.abs(model.actuator_forcerange[fingers]).max()) if fingers else float("nan")
+        soft_kv = sorted(set(law.kv.tolist()))[:2]
+        clip_text = ", ".join(f"{hi:g}" for hi in model.actuator_ctrlrange[law.actuators, 1])
         info = {
             "format_version": FORMAT_VERSION,
             "source_checkpoint": str(Path(source).resolve()),
@@ -123,11 +127,12 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
                 "gripper": "entry 7: absolute finger position command, -1 fully open, +1 fully closed",
             },
             "gripper": {
-                "finger_target_m": "each finger at 0.02 (1 - a) m from closed (a the entry 7 command): 0.04 open, 0 closed",
+                "finger_target_m": (f"each finger at {travel / 2:g} (1 - a) m from closed (a the entry 7 command): {travel:g} open, "
+                                    "0 closed (controllers/joint_velocity.py finger_targets)"),
                 "actuators": [{"kp": float(model.actuator_gainprm[a, 0]), "ctrl_range_m": model.actuator_ctrlrange[a].tolist(),
                                "force_range_n": model.actuator_forcerange[a].tolist()} for a in fingers],
-                "on_a_franka_hand": "the trained command is nearly binary: a threshold (close when a > 0) on the Hand's "
-                                    "grasp()/move() is the usual mapping; the simulated fingers close under a 20 N force limit",
+                "on_a_franka_hand": "one mapping is a threshold (close when a > 0) on the Hand's grasp()/move(); the "
+                                    f"simulated fingers close under a {finger_force:g} N force limit each",
             },
             "control": {
                 "policy_rate_hz": float(env.control_freq),
@@ -151,8 +156,10 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
                             "matrix without those terms gives the same kv a softer loop",
                             "deploy_check reports tau_d's magnitude and rate against Franka's limits "
                             f"({FRANKA_MAX_JOINT_TORQUE.tolist()} N m, {FRANKA_MAX_TORQUE_RATE:g} N m/s)",
-                            "on the joint-velocity interface Franka tracks qdot_ref tightly: joints 6-7 (kv 0.5, 0.1) "
-                            "then move far more than in training"],
+                            f"on the joint-velocity interface Franka tracks qdot_ref tightly: the joints with the softest "
+                            f"gains (kv {', '.join(f'{k:g}' for k in soft_kv)}) then move far more than in training",
+                            f"training clipped the law at torque_clip ({clip_text} N m), not at Franka's "
+                            f"{FRANKA_MAX_JOINT_TORQUE.tolist()} N m: deploy_check compares with Franka's"],
             },
             "joint_limits_rad": model.jnt_range[arm_joints].tolist(),
             "start": {

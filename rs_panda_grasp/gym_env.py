@@ -28,6 +28,7 @@ import numpy as np
 from gymnasium import spaces
 
 from rs_panda_grasp.perturbations import STREAM, ObservationErrors, Perturbations
+from rs_panda_grasp.plugins import PLUGIN_HINT
 from rs_panda_grasp.rollout import reset_episode
 from rs_panda_grasp.tasks import registered_tasks
 from rs_panda_grasp.tasks.base import ACTION_DIM, STATE_DIM, PandaGraspEnv
@@ -94,7 +95,7 @@ def task_class(task: str) -> type[PandaGraspEnv]:
     """The registered grasp task of that name (``ValueError`` naming the known ones if none)."""
     tasks = registered_tasks()
     if task not in tasks:
-        raise ValueError(f"unknown task {task!r}; known tasks: {', '.join(sorted(tasks))}")
+        raise ValueError(f"unknown task {task!r}; known tasks: {', '.join(sorted(tasks))}{PLUGIN_HINT}")
     return tasks[task]
 
 

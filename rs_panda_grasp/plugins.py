@@ -16,7 +16,9 @@ when ``rs_panda_grasp`` is imported:
   (``RS_PANDA_GRASP_TASKS=my_tasks python -m rs_panda_grasp.evaluate scripted --env MyTask``, with
   ``my_tasks.py`` on ``sys.path``, e.g. in the current folder). Worker processes inherit it.
 
-A module that fails to import stops the import with one error naming where it was listed.
+A module that fails to import stops ``import rs_panda_grasp`` with one :class:`PluginError` naming
+the module and where it was listed. A task module should import what it needs from
+``rs_panda_grasp.tasks`` (``tasks.base.PandaGraspEnv``): the package itself is still being imported then.
 """
 
 from __future__ import annotations
@@ -28,10 +30,12 @@ from importlib.metadata import entry_points
 
 ENTRY_POINT_GROUP = "rs_panda_grasp.tasks"
 MODULES_ENV = "RS_PANDA_GRASP_TASKS"
+#: Appended to "unknown task" errors: the way to make a task of one's own known.
+PLUGIN_HINT = f"; a task of your own: list its module in ${MODULES_ENV} or an entry point of {ENTRY_POINT_GROUP} (rs_panda_grasp/plugins.py)"
 
 
-class PluginError(ImportError):
-    """A listed task module could not be imported."""
+class PluginError(RuntimeError):
+    """A listed task module could not be imported (not an ImportError: ``except ImportError`` must not hide it)."""
 
 
 def listed_modules() -> list[tuple[str, str]]:
@@ -53,6 +57,6 @@ def load_task_plugins() -> list[str]:
         try:
             importlib.import_module(module)
         except Exception as error:  # noqa: BLE001 - any failure of the user's module is reported the same way
-            raise PluginError(f"task module {module!r} (from {where}) failed to import: {type(error).__name__}: {error}") from error
+            raise PluginError(f"task module {module!r} (from {where}) failed to import: {type(error).__name__}: {error}") from None
         loaded.append(module)
     return loaded

@@ -17,11 +17,19 @@ from multiprocessing import forkserver
 from multiprocessing.context import BaseContext
 
 
+_STARTED = False
+
+
 def quiet_forkserver() -> BaseContext:
     """The forkserver context, its server (if not yet running) started with SIGINT ignored.
 
-    Every user of forkserver here goes through this, so the server is one started this way.
+    Every user of forkserver here goes through this, so the server is one started this way. While
+    it starts, this process ignores SIGINT too (a Ctrl-C then is lost), so a long command calls this
+    once at its start (the curriculum runner does), and later calls leave the signal alone.
     """
+    global _STARTED
+    if _STARTED:
+        return multiprocessing.get_context("forkserver")
     previous = signal.getsignal(signal.SIGINT)
     in_main_thread = True
     try:
@@ -30,6 +38,7 @@ def quiet_forkserver() -> BaseContext:
         in_main_thread = False
     try:
         forkserver.ensure_running()
+        _STARTED = True
     finally:
         if in_main_thread:
             signal.signal(signal.SIGINT, previous)

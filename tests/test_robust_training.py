@@ -461,11 +461,15 @@ def test_dagger_interrupted_after_a_round_resumes_to_the_same_policy(tmp_path, w
 
 
 def test_a_damaged_dagger_round_is_named(tmp_path):
-    from rs_panda_grasp.training.dagger_checkpoint import load_round
+    from rs_panda_grasp.training.dagger_checkpoint import DaggerRoundError, load_round
 
     saved = tmp_path / "pretrain_rounds" / "round_0"
     saved.mkdir(parents=True)
     (saved / "progress.json").write_text("{}")
     (saved / "state.pt").write_bytes(b"not torch")
-    with pytest.raises(ValueError, match=r"round_0: damaged DAgger round .* remove .*pretrain_rounds to run the rounds again"):
+    with pytest.raises(DaggerRoundError, match=r"round_0: damaged DAgger round .* remove .*pretrain_rounds to run the rounds again"):
+        load_round(tmp_path / "pretrain_rounds", None, None, np.random.default_rng(0))
+    th.save({"policy": {}}, saved / "state.pt")  # readable files, but keys missing: the same one error (the CLI prints it)
+    np.savez(saved / "dataset.npz", observations=np.zeros((0, 46)))
+    with pytest.raises(DaggerRoundError, match="KeyError"):
         load_round(tmp_path / "pretrain_rounds", None, None, np.random.default_rng(0))

@@ -37,6 +37,7 @@ from typing import Any
 
 import yaml
 
+from rs_panda_grasp.plugins import PLUGIN_HINT
 from rs_panda_grasp.rewards import BASELINE_WEIGHTS
 from rs_panda_grasp.training import checks as C
 from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS
@@ -244,7 +245,7 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
         own = stage_raw if stage_raw is not None else {}
         if env not in tasks:
             where = "defaults." if stage_raw is not None and "env" not in own and "env" in defaults else prefix
-            fail(f"{where}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}")
+            fail(f"{where}env", f"unknown env {env!r}; registered tasks: {', '.join(sorted(tasks))}{PLUGIN_HINT}")
         key = repr((env, sorted(options.items(), key=lambda kv: kv[0])))
         if key not in checked_envs:
             problem = check_env_options(env, options)

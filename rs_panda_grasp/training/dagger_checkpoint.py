@@ -33,6 +33,10 @@ from rs_panda_grasp.files import atomic_dir, remove_leftovers
 FOLDER = "pretrain_rounds"
 
 
+class DaggerRoundError(ValueError):
+    """A saved round that cannot be read back (the message says what to remove)."""
+
+
 @dataclass
 class DaggerProgress:
     """What DAgger has done when a round ends; ``next_round`` is the one to run next."""
@@ -97,16 +101,17 @@ def load_round(folder: Path, policy: Any, vecnorm: Any, rng: np.random.Generator
         state = th.load(saved / "state.pt", weights_only=False)
         with np.load(saved / "dataset.npz") as data:
             arrays = {k: data[k] for k in data.files}
+        progress = DaggerProgress(
+            next_round=meta["next_round"], rounds=meta["rounds"], env_steps=meta["env_steps"], episodes=meta["episodes"],
+            fresh=meta["fresh"], failed=meta["failed"], wall_seconds=meta["wall_seconds"],
+            observations=[arrays["observations"]], labels=[arrays["labels"]],
+            last_round_obs=[arrays["last_round_obs"]], last_round_returns=[arrays["last_round_returns"]],
+        )
+        policy.load_state_dict(state["policy"])
+        vecnorm.obs_rms.mean, vecnorm.obs_rms.var, vecnorm.obs_rms.count = state["obs_mean"], state["obs_var"], state["obs_count"]
+        rng.bit_generator.state = state["numpy_rng"]
+        th.set_rng_state(state["torch_rng"])
     except Exception as error:  # noqa: BLE001 - any damage means the same thing here
-        raise ValueError(f"{saved}: damaged DAgger round ({type(error).__name__}: {error}); "
-                         f"remove {folder} to run the rounds again") from error
-    policy.load_state_dict(state["policy"])
-    vecnorm.obs_rms.mean, vecnorm.obs_rms.var, vecnorm.obs_rms.count = state["obs_mean"], state["obs_var"], state["obs_count"]
-    rng.bit_generator.state = state["numpy_rng"]
-    th.set_rng_state(state["torch_rng"])
-    return DaggerProgress(
-        next_round=meta["next_round"], rounds=meta["rounds"], env_steps=meta["env_steps"], episodes=meta["episodes"],
-        fresh=meta["fresh"], failed=meta["failed"], wall_seconds=meta["wall_seconds"],
-        observations=[arrays["observations"]], labels=[arrays["labels"]],
-        last_round_obs=[arrays["last_round_obs"]], last_round_returns=[arrays["last_round_returns"]],
-    )
+        raise DaggerRoundError(f"{saved}: damaged DAgger round ({type(error).__name__}: {error}); "
+                               f"remove {folder} to run the rounds again") from error
+    return progress

@@ -162,6 +162,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
         if resume is not None:
             ckpt = resolve_checkpoint(resume)
             model, vecnorm = models.resume_model(stage, venv, ckpt)
+            shutil.rmtree(stage_dir / DAGGER_FOLDER, ignore_errors=True)  # killed between step_0 and its removal
             trim_csv(stage_dir / "progress.csv", model.num_timesteps)
             log(f"  resuming from {resume.relative_to(stage_dir)} ({model.num_timesteps:,} of {cfg.timesteps:,} steps)")
             changed = record_environment(stage_dir, model.num_timesteps)
