@@ -23,6 +23,7 @@ from typing import Any
 import yaml
 
 from rs_panda_grasp.files import FolderBusy, output_folder
+from rs_panda_grasp.tasks.options import START_DISTRIBUTION_KEYS, randomises
 from rs_panda_grasp.training.config import (
     CONFIGS_DIR,
     SELECTION_KEYS,
@@ -275,10 +276,6 @@ def _plain(text: str) -> str:
     return re.sub(r":\w+:`([^`]+)`", r"\1", text).replace("``", "")
 
 
-#: Task options that set where episodes start: a fine-tune that leaves them out trains on the fixed start.
-START_DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
-
-
 def start_distribution_notes(cur: Curriculum) -> list[str]:
     """A note per stage that drops or changes a randomisation of the stage it starts from.
 
@@ -294,7 +291,7 @@ def start_distribution_notes(cur: Curriculum) -> list[str]:
             continue
         mine, theirs = stage.settings.env_options, start.settings.env_options
         differ = [f"{key} {mine.get(key)!r} (its start {theirs.get(key)!r})" for key in START_DISTRIBUTION_KEYS
-                  if theirs.get(key) not in (None, 0, 0.0, [0, 0], [0.0, 0.0]) and mine.get(key) != theirs.get(key)]
+                  if randomises(theirs.get(key)) and mine.get(key) != theirs.get(key)]
         if differ:
             notes.append(f"note: stage {stage.name!r} starts episodes otherwise than {start.name!r}, which it starts from: "
                          f"{'; '.join(differ)}. Options come from defaults and the stage itself, not from start_from")

@@ -19,6 +19,7 @@ from rs_panda_grasp.gym_env import split_options
 from rs_panda_grasp.report_cells import DISTRIBUTION_KEYS, evaluate_cell, on_distribution, percent
 from rs_panda_grasp.report_figures import curve_columns, plot_success
 from rs_panda_grasp.report_runs import Stage, load_run
+from rs_panda_grasp.tasks.options import randomises
 
 #: Episodes per point of the smoothed curves: SAC logs 4 episodes a row, PPO 16.
 SMOOTHING_EPISODES = 100
@@ -29,7 +30,7 @@ SUCCESS_LEVEL = 0.5
 def _distribution(stage: Stage) -> dict[str, Any]:
     """The start distribution a stage trained on: the options that make episodes differ (None where off)."""
     options = stage.config.get("env_options") or {}
-    return {key: value for key in DISTRIBUTION_KEYS if (value := options.get(key)) not in (None, 0, 0.0, [0.0, 0.0], [0, 0])}
+    return {key: value for key in DISTRIBUTION_KEYS if randomises(value := options.get(key))}
 
 
 def _task(stage: Stage) -> str:

@@ -8,11 +8,12 @@ from typing import Any
 from rs_panda_grasp.evaluate_format import format_percent
 from rs_panda_grasp.policies import HELD_OUT_SEED
 from rs_panda_grasp.report_runs import Stage
+from rs_panda_grasp.tasks.options import START_DISTRIBUTION_KEYS
 
 #: Evaluation seeds start here, as every evaluation command's do (none of them a training seed).
 REPORT_SEED = HELD_OUT_SEED
 #: Options that describe the training distribution, replaced by each cell's own distribution.
-DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
+DISTRIBUTION_KEYS = START_DISTRIBUTION_KEYS
 
 _EVALUATIONS: dict[str, dict] = {}
 

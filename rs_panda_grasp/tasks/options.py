@@ -34,6 +34,16 @@ PAPER_HORIZON = 600
 #: Objects must start at least this far (m) inside the table edge.
 TABLE_EDGE_MARGIN = 0.05
 
+#: Task options that set where episodes start (randomisation): the report, the sweep notes and the
+#: curriculum's fine-tune note compare stages by these.
+START_DISTRIBUTION_KEYS = ("object_xy_range", "joint_noise", "object_offset", "objects")
+
+
+def randomises(value: Any) -> bool:
+    """Whether a start-distribution option's value makes episodes differ (None, 0 and a zero range do not)."""
+    return value not in (None, 0, 0.0, [0, 0], [0.0, 0.0], (0, 0), (0.0, 0.0))
+
+
 #: Options of ManipulationEnv that users may still pass through (rendering, cameras, seed...).
 PASSTHROUGH = frozenset(
     name
