@@ -1,6 +1,6 @@
 """Run a policy in simulation the way a real Panda would, and check its commands against Franka's limits.
 
-    python -m rs_panda_grasp.deploy_check POLICY [--env NAME] [--env-option key=value ...]
+    python -m rs_panda_grasp.deploy_check POLICY [--env NAME] [--env-option key=value ...] [--stop-seconds 0.5]
         [--episodes 20] [--seed 424242] [--rate-limit] [--perturb key=value ...] [--json out.json]
 
 POLICY is an exported file (``.onnx``/``.pt`` from :mod:`rs_panda_grasp.export`), a checkpoint, or
@@ -15,8 +15,14 @@ Those references are what the policy outputs, but in training they drive the pap
 law, which joints 6-7 (kv 0.5, 0.1) follow only loosely; Franka's velocity interface tracks them
 tightly. So the check also reports the law as the torque interface would take it (libfranka's
 ``Torques`` exclude gravity and friction): ``M(q) kv (qdot_ref - qdot) + c(q, qdot)`` per tick, its
-magnitude and rate against Franka's torque limits (:class:`TorqueMonitor`). Exit status 1 when
-either interface's limits are violated (0 when none is; 2 for bad input).
+magnitude and rate against Franka's torque limits (:class:`TorqueMonitor`), and the joint angles
+against Franka's position limits (:class:`PositionMonitor`).
+
+A real motion must end at a zero command: after each episode the check commands zero for
+``--stop-seconds`` (through the limiter, if asked), continuing the episode's stream, and reports the
+stop's violations, when the command came to rest, each joint's travel and whether the object stayed
+held. Exit status 1 when any limit is violated or a stop does not come to rest (0 when all hold; 2
+for bad input).
 
 ``--rate-limit`` passes every 1 kHz reference through :class:`RateLimiter`, a limiter in the spirit
 of libfranka's ``limitRate``: the acceleration bounded so the jerk limit can still brake before the
@@ -27,187 +33,110 @@ success the policy keeps under it.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from rs_panda_grasp.franka import (  # noqa: F401 - re-exported: the check's limits
+from rs_panda_grasp.deploy_limits import (  # noqa: F401 - re-exported: the check's instruments and limits
     FRANKA_CONTROL_PERIOD,
     FRANKA_MAX_JOINT_ACCELERATION,
     FRANKA_MAX_JOINT_JERK,
     FRANKA_MAX_JOINT_TORQUE,
     FRANKA_MAX_JOINT_VELOCITY,
     FRANKA_MAX_TORQUE_RATE,
+    CommandMonitor,
+    Limits,
+    PositionMonitor,
+    RateLimiter,
+    TorqueMonitor,
+    franka_torque,
 )
 
 USAGE_EXIT = 2
 #: Task options the check sets itself: the physics runs at the robot's 1 kHz, the policy at the rate it trained at.
 RATES_FIXED_HERE = ("physics_timestep", "control_freq")
+#: Zero commands after each episode, s: braking from Franka's top speed at its lowest acceleration limit
+#: (2.175 rad/s at 7.5 rad/s^2, joint 2) takes 0.29 s plus the jerk ramps; 0.5 s leaves room.
+STOP_SECONDS = 0.5
+#: A command this small (rad/s) is zero: libfranka's motion may finish.
+COMMAND_AT_REST = 1e-9
 
 
-@dataclass
-class Limits:
-    """Per-joint command limits (default: the Panda's, from libfranka)."""
+class _Stream:
+    """Which monitors the 1 kHz stream feeds: the episode's, then (after it) its stop's."""
 
-    velocity: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_VELOCITY.copy)
-    acceleration: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_ACCELERATION.copy)
-    jerk: np.ndarray = field(default_factory=FRANKA_MAX_JOINT_JERK.copy)
+    def __init__(self, limiter: RateLimiter | None) -> None:
+        self.limiter = limiter
+        self.episode_commands, self.episode_torques = CommandMonitor(), TorqueMonitor()
+        self.stop_commands, self.stop_torques = CommandMonitor(), TorqueMonitor()
+        self.positions = PositionMonitor()
+        self.commands, self.torques = self.episode_commands, self.episode_torques
+        self.stop_ticks = self.last_moving_tick = 0
+
+    def start_episode(self) -> None:
+        self.episode_commands.reset()
+        self.episode_torques.reset()
+        if self.limiter is not None:
+            self.limiter.reset()
+        self.commands, self.torques = self.episode_commands, self.episode_torques
+
+    def start_stop(self) -> None:
+        self.stop_commands.continue_from(self.episode_commands)
+        self.stop_torques.continue_from(self.episode_torques)
+        self.commands, self.torques = self.stop_commands, self.stop_torques
+        self.stop_ticks = self.last_moving_tick = 0
+
+    def __call__(self, reference: np.ndarray) -> np.ndarray:
+        command = self.commands(self.limiter(reference) if self.limiter is not None else reference)
+        if self.commands is self.stop_commands:
+            self.stop_ticks += 1
+            if np.abs(command).max() > COMMAND_AT_REST:
+                self.last_moving_tick = self.stop_ticks
+        return command
 
 
-class CommandMonitor:
-    """Records a stream of 1 kHz velocity commands: per-joint maxima of |v|, |a|, |j| and violating ticks.
+def _stop(task: Any, stream: _Stream, seconds: float) -> dict[str, Any]:
+    """After the episode, command zero velocity for ``seconds`` (through the limiter, if any), as a cell would to finish.
 
-    The stream starts from rest (v = a = 0 before the first command), as a robot at standstill.
+    Returns when the command came to rest (ms; None if it had not), how far each joint travelled
+    meanwhile, and whether the object was held before and after.
     """
-
-    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, limits: Limits | None = None, n: int = 7) -> None:
-        self.dt = dt
-        self.limits = limits or Limits()
-        self.max_velocity = np.zeros(n)
-        self.max_acceleration = np.zeros(n)
-        self.max_jerk = np.zeros(n)
-        self.ticks = 0
-        self.violating_ticks = 0
-        self.reset()
-
-    def reset(self) -> None:
-        """A new episode: the robot at rest."""
-        self._v = np.zeros_like(self.max_velocity)
-        self._a = np.zeros_like(self.max_velocity)
-
-    def __call__(self, v: np.ndarray) -> np.ndarray:
-        a = (v - self._v) / self.dt
-        j = (a - self._a) / self.dt
-        np.maximum(self.max_velocity, np.abs(v), out=self.max_velocity)
-        np.maximum(self.max_acceleration, np.abs(a), out=self.max_acceleration)
-        np.maximum(self.max_jerk, np.abs(j), out=self.max_jerk)
-        lim = self.limits
-        # a hair of tolerance: a limiter that sits exactly on a limit is not violating it
-        over = (np.abs(v) > lim.velocity * (1 + 1e-9)) | (np.abs(a) > lim.acceleration * (1 + 1e-9)) | (np.abs(j) > lim.jerk * (1 + 1e-9))
-        self.ticks += 1
-        self.violating_ticks += int(over.any())
-        self._v, self._a = v.copy(), a
-        return v
-
-    def report(self) -> dict[str, Any]:
-        lim = self.limits
-        return {
-            "ticks": self.ticks,
-            "violating_ticks": self.violating_ticks,
-            "violating_share": self.violating_ticks / max(self.ticks, 1),
-            "max_velocity": self.max_velocity.tolist(),
-            "max_acceleration": self.max_acceleration.tolist(),
-            "max_jerk": self.max_jerk.tolist(),
-            "velocity_limit": lim.velocity.tolist(),
-            "acceleration_limit": lim.acceleration.tolist(),
-            "jerk_limit": lim.jerk.tolist(),
-            "velocity_ok": bool(np.all(self.max_velocity <= lim.velocity * (1 + 1e-9))),
-            "acceleration_ok": bool(np.all(self.max_acceleration <= lim.acceleration * (1 + 1e-9))),
-            "jerk_ok": bool(np.all(self.max_jerk <= lim.jerk * (1 + 1e-9))),
-        }
+    model, data, law = task._mj_model, task._mj_data, task._law
+    held_before = bool(task._check_success())
+    q_start = data.qpos[task._arm_qpos].copy()
+    stream.start_stop()
+    zero = np.zeros(law.max_joint_velocity.shape)
+    for _ in range(math.ceil(round(seconds / task.control_timestep, 9))):
+        law.set_goal(zero)
+        law.step_physics(model, data)  # the numpy path: the hook and the recorder see every tick
+    at_rest = stream.last_moving_tick < stream.stop_ticks
+    return {
+        "command_at_rest_ms": (stream.last_moving_tick + 1) * FRANKA_CONTROL_PERIOD * 1e3 if at_rest else None,  # its first zero
+        "joint_travel": np.abs(data.qpos[task._arm_qpos] - q_start).tolist(),
+        "joint_speed_after": np.abs(data.qvel[task._arm_dof]).tolist(),  # the law's soft joints coast on
+        "held_before": held_before,
+        "held_after": bool(task._check_success()),
+    }
 
 
-class TorqueMonitor:
-    """What the paper's law would send on libfranka's torque interface, tick by tick: its maxima and violations.
-
-    libfranka's ``Torques`` exclude gravity and friction (the robot adds them), so the command is the
-    law's ``M(q) kv (qdot_ref - qdot) + c(q, qdot)``, computed here from the simulated state (this
-    model's M, armature included). It starts from rest (0 before the first tick), as the robot does.
-    """
-
-    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, n: int = 7) -> None:
-        self.dt = dt
-        self.max_torque = np.zeros(n)
-        self.max_rate = np.zeros(n)
-        self.ticks = 0
-        self.violating_ticks = 0
-        self.reset()
-
-    def reset(self) -> None:
-        self._tau = np.zeros_like(self.max_torque)
-
-    def __call__(self, tau: np.ndarray) -> None:
-        rate = np.abs(tau - self._tau) / self.dt
-        np.maximum(self.max_torque, np.abs(tau), out=self.max_torque)
-        np.maximum(self.max_rate, rate, out=self.max_rate)
-        over = (np.abs(tau) > FRANKA_MAX_JOINT_TORQUE) | (rate > FRANKA_MAX_TORQUE_RATE)
-        self.ticks += 1
-        self.violating_ticks += int(over.any())
-        self._tau = tau.copy()
-
-    def report(self) -> dict[str, Any]:
-        return {
-            "ticks": self.ticks,
-            "violating_ticks": self.violating_ticks,
-            "violating_share": self.violating_ticks / max(self.ticks, 1),
-            "max_torque": self.max_torque.tolist(),
-            "max_torque_rate": self.max_rate.tolist(),
-            "torque_limit": FRANKA_MAX_JOINT_TORQUE.tolist(),
-            "torque_rate_limit": FRANKA_MAX_TORQUE_RATE,
-            "within_limits": bool(np.all(self.max_torque <= FRANKA_MAX_JOINT_TORQUE)
-                                  and np.all(self.max_rate <= FRANKA_MAX_TORQUE_RATE)),
-        }
-
-
-def franka_torque(model: Any, data: Any, law: Any, qdot_ref: np.ndarray, scratch: np.ndarray) -> np.ndarray:
-    """``M(q) kv (qdot_ref - qdot) + c(q, qdot)`` on the arm's joints: the law without gravity and friction."""
-    import mujoco
-
-    scratch[:] = 0.0
-    scratch[law.dof] = law.kv * (qdot_ref - data.qvel[law.dof])
-    inertial = np.zeros(model.nv)
-    mujoco.mj_mulM(model, data, inertial, scratch)
-    gravity = model.opt.gravity.copy()
-    model.opt.gravity[:] = 0.0  # mj_rne without gravity and without qacc: the Coriolis and centrifugal forces alone
-    try:
-        coriolis = np.zeros(model.nv)
-        mujoco.mj_rne(model, data, 0, coriolis)
-    finally:
-        model.opt.gravity[:] = gravity
-    return (inertial + coriolis)[law.dof]
-
-
-class RateLimiter:
-    """Clip a 1 kHz velocity command so that jerk, acceleration and velocity stay within the limits.
-
-    Like libfranka's ``limitRate`` for joint velocities: from the last command's velocity and
-    acceleration, the acceleration the new command asks for is clipped to the acceleration limit
-    and to what still lets the jerk limit brake before the velocity limit (libfranka brakes
-    ahead too), then to the jerk limit, then the velocity to its limit.
-    """
-
-    def __init__(self, dt: float = FRANKA_CONTROL_PERIOD, limits: Limits | None = None, n: int = 7) -> None:
-        self.dt = dt
-        self.limits = limits or Limits()
-        self._v = np.zeros(n)
-        self._a = np.zeros(n)
-
-    def reset(self) -> None:
-        self._v[:] = 0.0
-        self._a[:] = 0.0
-
-    def _braking_bound(self, room: np.ndarray) -> np.ndarray:
-        j, dt = self.limits.jerk, self.dt
-        return j * (-1.5 * dt + np.sqrt(2.25 * dt * dt + 2.0 * room / j))
-
-    def __call__(self, v_desired: np.ndarray) -> np.ndarray:
-        lim, dt = self.limits, self.dt
-        a_desired = (v_desired - self._v) / dt
-        # the acceleration may not exceed what still lets the jerk limit bring it to zero before the
-        # velocity limit, as libfranka's limitRate brakes ahead: ramping a down by j dt per tick
-        # covers a dt (1 + 2 + ... ) ~ a^2 / (2 j) + 1.5 a dt of velocity, which must fit the room left
-        room_up = np.maximum(lim.velocity - self._v, 0.0)
-        room_down = np.maximum(lim.velocity + self._v, 0.0)
-        hi = np.minimum(lim.acceleration, self._braking_bound(room_up))
-        lo = np.maximum(-lim.acceleration, -self._braking_bound(room_down))
-        a = np.clip(a_desired, lo, hi)
-        a = np.clip(a, self._a - lim.jerk * dt, self._a + lim.jerk * dt)  # jerk has the last word
-        v = np.clip(self._v + a * dt, -lim.velocity, lim.velocity)
-        self._a = (v - self._v) / dt
-        self._v = v
-        return v.copy()
+def _stop_report(stops: list[dict[str, Any]], stream: _Stream, seconds: float) -> dict[str, Any]:
+    commands, torques = stream.stop_commands.report(), stream.stop_torques.report()
+    rest = [s["command_at_rest_ms"] for s in stops]
+    within = commands["velocity_ok"] and commands["acceleration_ok"] and commands["jerk_ok"]
+    return {
+        "seconds": seconds,
+        "episodes_at_rest": sum(r is not None for r in rest),
+        "max_command_at_rest_ms": max((r for r in rest if r is not None), default=None),
+        "max_joint_travel": np.max([s["joint_travel"] for s in stops], axis=0).tolist(),
+        "max_joint_speed_after": np.max([s["joint_speed_after"] for s in stops], axis=0).tolist(),  # rad/s, the simulated arm at the end
+        "held_before": sum(s["held_before"] for s in stops),
+        "held_after": sum(s["held_before"] and s["held_after"] for s in stops),
+        "commands": commands,
+        "torque_interface": torques,
+        "within_limits": bool(within and torques["within_limits"] and all(r is not None for r in rest)),
+    }
 
 
 def check(
@@ -218,11 +147,13 @@ def check(
     seed: int = 424242,  # policies.HELD_OUT_SEED, written out to keep this module's import light (tested equal)
     rate_limit: bool = False,
     perturbations: dict | None = None,
+    stop_seconds: float = STOP_SECONDS,
 ) -> dict[str, Any]:
-    """Run ``episodes`` episodes at 1 kHz physics; success and the command statistics.
+    """Run ``episodes`` episodes at 1 kHz physics, each then stopped; success and the command statistics.
 
     ``perturbations``: a real cell's departures by name, as ``evaluate --perturb`` takes them
     (:mod:`rs_panda_grasp.perturbations`: latency, sensing errors, mass, friction).
+    ``stop_seconds``: zero commands after each episode (0: no stop phase).
     """
     import torch
 
@@ -234,6 +165,8 @@ def check(
 
     torch.set_num_threads(1)
     check_episode_counts(episodes)
+    if not (isinstance(stop_seconds, (int, float)) and math.isfinite(stop_seconds) and stop_seconds >= 0):
+        raise ValueError(f"stop_seconds must be a finite number >= 0 (0: no stop phase), got {stop_seconds!r}")
     perturb = Perturbations.parse(perturbations)
     policy = load(policy_spec)
     options = dict(getattr(policy, "env_options", {}) if env_name is None else {})
@@ -247,40 +180,38 @@ def check(
     perturb.check_hard_reset(bool(options.get("hard_reset", False)))
     env = make_task(env_name, options)
     perturb.apply_dynamics(env)
-    monitor = CommandMonitor()
-    torques = TorqueMonitor()
-    limiter = RateLimiter() if rate_limit else None
+    stream = _Stream(RateLimiter() if rate_limit else None)
     law = env._law
     scratch = np.zeros(env.sim.model._model.nv)
 
-    def hook(reference: np.ndarray) -> np.ndarray:
-        command = limiter(reference) if limiter is not None else reference
-        return monitor(command)
+    def recording(compute: Any, task: Any) -> Any:
+        model, arm_qpos = task.sim.model._model, task._arm_qpos
 
-    def recording(compute: Any, model: Any) -> Any:
         def compute_and_record(data: Any, qdot_ref: np.ndarray) -> np.ndarray:
-            torques(franka_torque(model, data, law, qdot_ref, scratch))
+            stream.torques(franka_torque(model, data, law, qdot_ref, scratch))
+            stream.positions(data.qpos[arm_qpos])
             return compute(data, qdot_ref)
         return compute_and_record
 
-    results = []
+    results, stops = [], []
     try:
         def on_start(task) -> None:
             nonlocal law
             law = task._law  # rebuilt at every reset
-            law.reference_hook = hook
-            law.compute = recording(law.compute, task.sim.model._model)  # the numpy path's per-tick torques
-            monitor.reset()
-            torques.reset()
-            if limiter is not None:
-                limiter.reset()
+            law.reference_hook = stream
+            law.compute = recording(law.compute, task)  # the numpy path's per-tick torques and angles
+            stream.start_episode()
 
         for i in range(episodes):
             results.append(run_episode(env, perturb.wrap(policy, seed + i), seed + i, on_start=on_start).success)
+            if stop_seconds > 0:
+                stops.append(_stop(env, stream, stop_seconds))
     finally:
         law.reference_hook = None
         env.close()
-    commands = monitor.report()
+    commands, torque_interface, positions = stream.episode_commands.report(), stream.episode_torques.report(), stream.positions.report()
+    within_limits = commands["velocity_ok"] and commands["acceleration_ok"] and commands["jerk_ok"]
+    stop = _stop_report(stops, stream, stop_seconds) if stops else None
     return {
         "policy": policy_spec,
         "env": env_name,
@@ -292,9 +223,13 @@ def check(
         "policy_rate_hz": float(env.control_freq),
         "successes": int(sum(results)),
         "success_rate": sum(results) / episodes,
-        "commands": commands,
-        "within_limits": commands["velocity_ok"] and commands["acceleration_ok"] and commands["jerk_ok"],
-        "torque_interface": torques.report(),
+        "commands": commands,  # the episodes' stream; the stop's is under "stop"
+        "within_limits": within_limits,
+        "torque_interface": torque_interface,
+        "position_limits": positions,
+        "stop": stop,
+        "passes": bool(within_limits and torque_interface["within_limits"] and positions["within_limits"]
+                       and (stop is None or stop["within_limits"])),
     }
 
 
@@ -325,6 +260,25 @@ def format_result(result: dict[str, Any]) -> str:
         f"  ticks violating a limit: {t['violating_ticks']:,} of {t['ticks']:,} ({100 * t['violating_share']:.1f}%) -> "
         + ("within Franka's limits" if t["within_limits"] else "VIOLATES Franka's limits")
     )
+    p = result.get("position_limits")
+    if p is not None:
+        lines.append(f"  {'q margin rad':<12}" + "".join(f"{v:10.4g}" for v in p["min_margin"])
+                     + "   (closest approach to a position limit)")
+        lines.append(f"  ticks past a position limit: {p['violating_ticks']:,} of {p['ticks']:,} -> "
+                     + ("within Franka's limits" if p["within_limits"] else "VIOLATES Franka's limits (the robot's reflex stops it)"))
+    stop = result.get("stop")
+    if stop is not None:
+        rest = stop["max_command_at_rest_ms"]
+        lines.append(f"  stop: {stop['seconds']:g} s of zero commands after each episode: the command at rest in "
+                     f"{stop['episodes_at_rest']}/{result['episodes']} episodes" + (f", after at most {rest:g} ms" if rest is not None else ""))
+        lines.append(f"  {'travel rad':<12}" + "".join(f"{v:10.4g}" for v in stop["max_joint_travel"]) + "   (while stopping)")
+        lines.append(f"  {'|v| at end':<12}" + "".join(f"{v:10.4g}" for v in stop["max_joint_speed_after"])
+                     + "   (the simulated joints when the stop ends: the law's soft gains let them coast)")
+        sc, st = stop["commands"], stop["torque_interface"]
+        lines.append(f"  {'|a| rad/s^2':<12}" + "".join(f"{v:10.4g}" for v in sc["max_acceleration"]))
+        lines.append(f"  ticks violating a limit while stopping: velocity interface {sc['violating_ticks']:,}, torque interface "
+                     f"{st['violating_ticks']:,}, of {sc['ticks']:,} -> " + ("within Franka's limits" if stop["within_limits"] else "VIOLATES Franka's limits"))
+        lines.append(f"  object held after the stop: {stop['held_after']} of the {stop['held_before']} episodes that ended holding it")
     return "\n".join(lines)
 
 
@@ -338,11 +292,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rate-limit", action="store_true", help="apply a libfranka-style rate limiter to the 1 kHz references")
     parser.add_argument("--perturb", action="append", metavar="KEY=VALUE",
                         help="a departure from the training cell, repeatable, as evaluate takes it (e.g. action_delay=5: 20 ms of latency)")
+    parser.add_argument("--stop-seconds", type=float, default=STOP_SECONDS,
+                        help=f"zero commands after each episode, checked as the episode is (default {STOP_SECONDS:g}; 0: no stop phase)")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     args = parser.parse_args(argv)
     try:
         result = check(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.rate_limit,
-                       parse_env_options(args.perturb, what="perturbation"))
+                       parse_env_options(args.perturb, what="perturbation"), args.stop_seconds)
     except (FileNotFoundError, ValueError, TypeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return USAGE_EXIT
@@ -353,7 +309,7 @@ def main(argv: list[str] | None = None) -> int:
         except OSError as error:  # os.access lets root through where the write then fails (/proc, /sys)
             print(f"error: {args.json}: {error.strerror or error}", file=sys.stderr)
             return USAGE_EXIT
-    return 0 if result["within_limits"] and result["torque_interface"]["within_limits"] else 1
+    return 0 if result["passes"] else 1
 
 
 if __name__ == "__main__":

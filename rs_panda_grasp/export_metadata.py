@@ -169,7 +169,9 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
                 "object_xy_range_m": np.asarray(options.get("object_xy_range", [0.0, 0.0]), dtype=float).reshape(-1).tolist(),
             },
             "stop": f"episodes last {env.horizon} policy steps; the policy never learned to stop, so its references need "
-                    "not be zero then: ramp qdot_ref to 0 within Franka's acceleration and jerk limits to end a motion",
+                    "not be zero then: ramp qdot_ref to 0 within Franka's acceleration and jerk limits to end a motion, "
+                    "then hold the position: the law at qdot_ref = 0 is a damper with the soft gains above, so the "
+                    "softest joints coast on and the arm sags under a held object (deploy_check's stop measures it)",
             "q0": q0,
             "env": env_name,
             "env_options": options,

@@ -19,3 +19,7 @@ FRANKA_MAX_JOINT_TORQUE = np.array([87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0])
 FRANKA_MAX_TORQUE_RATE = 1000.0
 #: libfranka's control period (``kDeltaT``), s: the robot takes a command every 1 ms.
 FRANKA_CONTROL_PERIOD = 1e-3
+#: Joint position limits (rad), joints 1-7, from Franka's datasheet (the robot's reflex stops it past them);
+#: robosuite's Panda model has the same ranges (a test checks it).
+FRANKA_JOINT_LOWER = np.array([-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
+FRANKA_JOINT_UPPER = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])

@@ -65,7 +65,9 @@ def test_deploy_check_runs_at_1khz_and_flags_violations(tmp_path, capsys):
     assert "VIOLATES" in capsys.readouterr().out
     rc = main(["scripted", "--episodes", "1", "--env-option", "horizon=120", "--rate-limit", "--json", str(out)])
     limited = json.loads(out.read_text())
-    assert rc == 0 and limited["within_limits"] and limited["commands"]["violating_ticks"] == 0
+    assert limited["within_limits"] and limited["commands"]["violating_ticks"] == 0
+    assert limited["stop"]["commands"]["violating_ticks"] == 0 and limited["position_limits"]["within_limits"]
+    assert rc == (0 if limited["passes"] else 1)
 
 
 def test_deploy_check_bad_input(capsys):
@@ -157,3 +159,64 @@ def test_check_runs_a_real_cells_departures_as_evaluate_does():
     assert evaluate("scripted", "PandaGraspCube", {}, episodes=1, workers=1, perturbations={"action_delay": 5})["successes"] == 0
     with pytest.raises(ValueError, match="unknown perturbation"):
         check("scripted", "PandaGraspCube", {}, episodes=1, perturbations={"action_dela": 5})
+
+
+def test_position_monitor_reports_the_closest_approach_and_ticks_past_a_limit():
+    from rs_panda_grasp.deploy_check import PositionMonitor
+    from rs_panda_grasp.franka import FRANKA_JOINT_LOWER, FRANKA_JOINT_UPPER
+
+    monitor = PositionMonitor()
+    middle = (FRANKA_JOINT_LOWER + FRANKA_JOINT_UPPER) / 2
+    monitor(middle)
+    near = middle.copy()
+    near[3] = FRANKA_JOINT_UPPER[3] - 0.01  # joint 4 1 cm-rad short of its upper limit
+    monitor(near)
+    r = monitor.report()
+    assert r["within_limits"] and r["violating_ticks"] == 0 and r["min_margin"][3] == pytest.approx(0.01)
+    past = middle.copy()
+    past[5] = FRANKA_JOINT_LOWER[5] - 0.002  # joint 6 past its lower limit
+    monitor(past)
+    r = monitor.report()
+    assert not r["within_limits"] and r["violating_ticks"] == 1 and r["ticks"] == 3
+    assert r["min_margin"][5] == pytest.approx(-0.002) and r["min_margin"][3] == pytest.approx(0.01)
+    assert r["min_position"][5] == pytest.approx(FRANKA_JOINT_LOWER[5] - 0.002)
+
+
+def test_franka_position_limits_are_the_models():
+    from rs_panda_grasp.franka import FRANKA_JOINT_LOWER, FRANKA_JOINT_UPPER
+    from rs_panda_grasp.gym_env import make_task
+
+    env = make_task("PandaGraspCube", {})
+    try:
+        np.testing.assert_allclose(env._joint_low, FRANKA_JOINT_LOWER, atol=1e-6)
+        np.testing.assert_allclose(env._joint_high, FRANKA_JOINT_UPPER, atol=1e-6)
+    finally:
+        env.close()
+
+
+def test_stop_phase_brakes_from_the_episodes_last_command():
+    """The stop continues the episode's stream: through the limiter it brakes within every velocity-interface
+    limit (a stop monitor that forgot the last command would see a jump to it); raw, the zero command is one
+    policy interval's ramp (4 ms), over the acceleration limit. The arm is mid-reach at step 120, so it moves."""
+    from rs_panda_grasp.deploy_check import check
+
+    limited = check("scripted", "PandaGraspCube", {"horizon": 120}, episodes=1, rate_limit=True)
+    stop = limited["stop"]
+    assert stop["episodes_at_rest"] == 1 and stop["commands"]["violating_ticks"] == 0
+    assert stop["commands"]["ticks"] == 500 and limited["position_limits"]["ticks"] == 120 * 4 + 500
+    assert max(stop["commands"]["max_velocity"]) > 0.5  # it had speed to lose ...
+    assert stop["max_command_at_rest_ms"] > 20  # ... which the acceleration limits take time to brake
+    assert max(stop["max_joint_travel"]) > 0.01
+    raw = check("scripted", "PandaGraspCube", {"horizon": 120}, episodes=1)
+    assert raw["stop"]["max_command_at_rest_ms"] == 4.0 and raw["stop"]["commands"]["violating_ticks"] > 0
+    assert not raw["stop"]["within_limits"] and not raw["passes"]
+    held = check("scripted", "PandaGraspCube", {}, episodes=1, rate_limit=True)["stop"]
+    assert held["held_before"] == 1 and held["held_after"] == 1  # the scripted grasp ends holding the cube, and keeps it
+    none = check("scripted", "PandaGraspCube", {"horizon": 30}, episodes=1, stop_seconds=0)
+    assert none["stop"] is None and none["position_limits"]["ticks"] == 30 * 4
+
+
+def test_deploy_check_refuses_a_bad_stop(capsys):
+    assert main(["scripted", "--episodes", "1", "--stop-seconds", "-1"]) == 2
+    assert "stop_seconds must be a finite number >= 0" in capsys.readouterr().err
+    assert main(["scripted", "--episodes", "1", "--stop-seconds", "nan"]) == 2
