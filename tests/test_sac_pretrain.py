@@ -110,8 +110,11 @@ def test_a_sac_stage_with_pretraining_trains_end_to_end_and_keeps_one_buffer(tmp
         "run": "sacdemo",
         "defaults": {"algo": "sac", "env_options": {"horizon": 40}, "n_envs": 2, "checkpoint_every": 1000, "log_every": 40,
                      "eval_episodes": 1, "normalize": {"update": False}, "policy": {"pi": [32, 32], "qf": [32, 32]},
-                     "sac": {"buffer_size": 1000, "learning_starts": 0, "batch_size": 32}},
-        "stages": [{"name": "base", "timesteps": 80, "pretrain": {"rounds": 2, "episodes_per_round": 2, "epochs": 2, "critic_updates": 5}}],
+                     "sac": {"buffer_size": 1000, "learning_starts": 10000, "batch_size": 32}},  # no update in either stage
+        "stages": [{"name": "base", "timesteps": 80, "pretrain": {"rounds": 2, "episodes_per_round": 2, "epochs": 60, "critic_updates": 5,
+                                                                  "log_std": -3.0}},
+                   # warm-started, before its learning_starts: the actor acts (SB3 alone would act at random), nothing updates
+                   {"name": "tuned", "start_from": "base", "timesteps": 80}],
     }
     path = tmp_path / "sacdemo.yaml"
     path.write_text(yaml.safe_dump(cfg))
@@ -125,6 +128,22 @@ def test_a_sac_stage_with_pretraining_trains_end_to_end_and_keeps_one_buffer(tmp
     # checkpoint resumes from it without collecting them again (later checkpoints take the buffer over)
     assert sorted(p.name for p in (stage_dir / "checkpoints").iterdir()) == ["step_0"]
     assert (stage_dir / "checkpoints" / "step_0" / "replay_buffer.pkl").is_file()
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from rs_panda_grasp.gym_env import GraspGymEnv
+
+    tuned = runs / "sacdemo" / "tuned" / "final"
+    venv = VecNormalize.load(str(tuned / "vecnormalize.pkl"), DummyVecEnv([lambda: GraspGymEnv(horizon=40)]))
+    model = SAC.load(str(tuned / "model.zip"), env=venv)
+    model.load_replay_buffer(str(tuned / "replay_buffer.pkl"))
+    buffer = model.replay_buffer
+    obs = buffer.observations[: buffer.size()].reshape(-1, buffer.obs_shape[0])
+    taken = buffer.actions[: buffer.size()].reshape(-1, 8)
+    mean = model.predict(venv.normalize_obs(obs.astype(np.float32)), deterministic=True)[0]
+    assert model._n_updates == 0 and len(taken) == 80
+    assert np.abs(taken - mean).mean() < 0.2  # the clone's mean with its small noise (the base's), not uniform actions
+    venv.close()
 
 
 def test_sac_pretraining_refuses_workers_and_a_buffer_too_small_and_ppo_refuses_critic_updates(tmp_path):
@@ -145,3 +164,94 @@ def test_sac_pretraining_refuses_workers_and_a_buffer_too_small_and_ppo_refuses_
     # the experiment's config (docs/results/sac_demonstrations/) is valid as recorded
     recorded = load_config(Path(__file__).resolve().parents[1] / "docs/results/sac_demonstrations/config.yaml").stages[0]
     assert recorded.algo == "sac" and recorded.section("pretrain").critic_updates == 20000
+
+
+class _StopAfter(Exception):
+    pass
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_sac_dagger_interrupted_after_a_round_resumes_to_the_same_actor_buffer_and_critics(tmp_path, backend):
+    """Every round is saved, episodes whole: stopped after round 1 and called again, SAC's pretraining runs
+    round 2 only and ends with the actor, replay buffer, critics, statistics and records of a run never stopped."""
+    from rs_panda_grasp.training.pretrain_sac import pretrain_sac
+
+    def run(folder, log):
+        stage = _sac_stage(backend, rounds=3, episodes_per_round=2, epochs=3, critic_updates=20)
+        venv = make_vec_env(stage)
+        try:
+            model, vecnorm = build_model(stage, venv)
+            result = pretrain_sac(model, vecnorm, stage, log=log, rounds_folder=folder)
+            buffer = model.replay_buffer
+            stored = {k: getattr(buffer, k)[: buffer.size()].copy() for k in ("observations", "actions", "rewards", "next_observations", "dones")}
+            return result, _actor_weights(model), _critic_weights(model), vecnorm.obs_rms.mean.copy(), stored
+        finally:
+            venv.close()
+
+    whole = run(None, lambda _: None)
+
+    def stop_after_round_1(line):
+        if line.startswith("  pretrain round 1:"):
+            raise _StopAfter
+
+    folder = tmp_path / "pretrain_rounds"
+    with pytest.raises(_StopAfter):
+        run(folder, stop_after_round_1)
+    assert [p.name for p in folder.iterdir()] == ["round_1"]
+    lines = []
+    resumed = run(folder, lines.append)
+    assert lines[0] == f"  pretrain: resuming after round 1 of 3 ({folder})"
+    assert [line.split(":")[0] for line in lines[1:]] == ["  pretrain round 2", "  pretrain"]  # then the buffer line
+    assert resumed[0].rounds == whole[0].rounds and resumed[0].env_steps == whole[0].env_steps
+    assert resumed[0].episodes == whole[0].episodes == 6 and resumed[0].value_loss == whole[0].value_loss
+    for got, want in zip(resumed[1:3], whole[1:3]):
+        assert got.keys() == want.keys() and all(np.array_equal(got[k], want[k]) for k in want)
+    np.testing.assert_array_equal(resumed[3], whole[3])
+    for k, v in whole[4].items():
+        np.testing.assert_array_equal(resumed[4][k], v, err_msg=k)
+
+
+def test_a_ppo_round_is_not_read_as_a_sac_one(tmp_path):
+    from rs_panda_grasp.training.dagger_checkpoint import DaggerRoundError, load_sac_round
+
+    saved = tmp_path / "pretrain_rounds" / "round_0"
+    saved.mkdir(parents=True)
+    (saved / "progress.json").write_text(json.dumps({"algorithm": "ppo", "next_round": 1}))
+    with pytest.raises(DaggerRoundError, match="saved by a ppo stage's DAgger, this stage is sac"):
+        load_sac_round(tmp_path / "pretrain_rounds", lambda _: None, None, np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_cloned_sac_actor_acts_before_learning_starts_and_the_updates_still_wait(backend, tmp_path):
+    """SB3 and SBX act uniformly at random until learning_starts; a cloned (or warm-started) actor must act
+    instead, or its first learning_starts steps fill the buffer with noise. A checkpoint leaves the override out."""
+    from rs_panda_grasp.training.checkpoints import Checkpoint, save_checkpoint
+    from rs_panda_grasp.training.models import act_from_the_first_step, resume_model
+    from rs_panda_grasp.training.pretrain_sac import pretrain_sac
+
+    stage = _sac_stage(backend, rounds=1, episodes_per_round=2, epochs=40)
+    stage.algo_params["learning_starts"] = 10_000
+    venv = make_vec_env(stage)
+    try:
+        model, vecnorm = build_model(stage, venv)
+        model.learning_starts = 10_000
+        pretrain_sac(model, vecnorm, stage, log=lambda _: None)
+        demonstrations = model.replay_buffer.size()
+        act_from_the_first_step(model)
+        model.learn(200, reset_num_timesteps=False)
+        buffer = model.replay_buffer
+        new = slice(demonstrations, buffer.size())
+        obs = buffer.observations[new].reshape(-1, buffer.obs_shape[0])
+        taken = buffer.actions[new].reshape(-1, buffer.action_space.shape[0])
+        mean = model.predict(vecnorm.normalize_obs(obs.astype(np.float32)), deterministic=True)[0]
+        assert len(taken) == 200
+        assert np.abs(taken - mean).mean() < 0.2  # the actor's mean plus its exp(-2) noise, not U(-1, 1) (~0.6 away)
+        assert model._n_updates == 0  # still before learning_starts
+        ck = tmp_path / "ck"
+        save_checkpoint(model, vecnorm, ck, 1.0, False)
+        saved = Checkpoint(ck, ck / "model.zip", ck / "vecnormalize.pkl", stage.config, model.num_timesteps, 1.0)
+        with pytest.warns(UserWarning, match="refilling the buffer"):
+            loaded, _ = resume_model(stage, venv, saved)
+        assert "_sample_action" not in vars(loaded) and loaded.num_timesteps == model.num_timesteps
+    finally:
+        venv.close()

@@ -158,11 +158,16 @@ def _first_line(error: BaseException) -> str:
     return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__
 
 
+#: The instance attribute models.act_from_the_first_step sets on a SAC model; a checkpoint leaves it out
+#: (it holds the model itself), and the stage sets it again on resume.
+ACTING_OVERRIDE = "_sample_action"
+
+
 def save_checkpoint(model: Any, vecnorm: Any, directory: Path, wall_seconds: float, replay_buffer: bool) -> None:
     """Write model, statistics and metadata (and SAC's replay buffer) as one atomic folder."""
 
     def fill(tmp: Path) -> None:
-        model.save(tmp / "model.zip")
+        model.save(tmp / "model.zip", exclude=[ACTING_OVERRIDE])
         vecnorm.save(str(tmp / "vecnormalize.pkl"))
         if replay_buffer:
             model.save_replay_buffer(tmp / "replay_buffer.pkl")

@@ -12,7 +12,7 @@ from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from rs_panda_grasp.training.algorithms import activation_class, algorithm_class
-from rs_panda_grasp.training.checkpoints import Checkpoint
+from rs_panda_grasp.training.checkpoints import ACTING_OVERRIDE, Checkpoint
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.envs import configure_normalizer
 from rs_panda_grasp.training.policy import TanhGaussianActorCriticPolicy
@@ -89,6 +89,11 @@ def build_model(stage: Stage, venv: VecEnv, start: Checkpoint | None = None) -> 
     return model, vecnorm
 
 
+def has_a_policy_from_the_start(stage: Stage, start: Path | Checkpoint | None) -> bool:
+    """A SAC stage whose actor is worth acting from step 0: warm-started or cloned by DAgger."""
+    return stage.algo == "sac" and (start is not None or stage.section("pretrain").rounds > 0)
+
+
 def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgorithm, VecNormalize]:
     """The stage's own latest checkpoint, as saved: weights, hyperparameters, num_timesteps, statistics."""
     vecnorm = configure_normalizer(VecNormalize.load(str(ckpt.vecnormalize_path), venv), stage)
@@ -104,6 +109,21 @@ def resume_model(stage: Stage, venv: VecEnv, ckpt: Checkpoint) -> tuple[BaseAlgo
     return model, vecnorm
 
 
+def act_from_the_first_step(model: BaseAlgorithm) -> None:
+    """Let a SAC model's actor choose its actions before ``learning_starts``; the updates still wait for it.
+
+    SB3's off-policy learners (and SBX's, built on them) act uniformly at random until
+    ``learning_starts``: right for a new actor, wrong for one warm-started, cloned by DAgger or already
+    trained, whose policy would be ignored for those steps and whose buffer would fill with noise.
+    """
+    sample = type(model)._sample_action
+
+    def sample_from_the_actor(learning_starts: int, action_noise: Any = None, n_envs: int = 1) -> Any:
+        return sample(model, 0, action_noise, n_envs)
+
+    setattr(model, ACTING_OVERRIDE, sample_from_the_actor)
+
+
 def refill_before_updating(model: BaseAlgorithm, steps: int) -> None:
     """A checkpoint shipped without its (large) replay buffer resumes with an empty one: collect
     ``learning_starts`` fresh steps before the next update, as the run did at its start, instead of
@@ -114,3 +134,5 @@ def refill_before_updating(model: BaseAlgorithm, steps: int) -> None:
         stacklevel=2,
     )
     model.learning_starts = model.num_timesteps + steps
+    if model._n_updates > 0:  # a trained actor refills it, not uniform noise
+        act_from_the_first_step(model)

@@ -229,10 +229,7 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
                 policy.log_std.fill_(cfg.log_std)
             before = _untrained_success(policy, vecnorm, env, mode, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
             done.env_steps += before["env_steps"]
-            who_before = "warm-started policy" if warm else "untrained policy"
-            done.rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
-                                "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
-            log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
+            done.rounds.append(record_before(before, warm, log))
         else:
             log(f"  pretrain: resuming after round {done.next_round - 1} of {cfg.rounds} ({rounds_folder})")
         # the grip site's rotation at q0 depends on the arm's joints alone: any reset state gives the same
@@ -288,6 +285,14 @@ def _pretrain(model: BaseAlgorithm, vecnorm: VecNormalize, stage: Stage, log: Ca
         if pool is not None:
             pool.close(stop_now=not finished)
     return PretrainResult(done.env_steps, done.episodes, done.rounds, value_loss, time.perf_counter() - t0)
+
+
+def record_before(before: dict[str, Any], warm: bool, log: Callable[[str], None]) -> dict[str, Any]:
+    """The rounds' first record: what the policy lifted before any round (PPO's and SAC's pretraining alike)."""
+    who = "warm-started policy" if warm else "untrained policy"
+    log(f"  pretrain: the {who} lifts {before['successes']}/{before['episodes']}")
+    return {"round": "before", "actor": f"{who} (deterministic)", "episodes": before["episodes"],
+            "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None}
 
 
 def write_result(result: PretrainResult, path: Path) -> None:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import copy
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -38,12 +39,14 @@ from rs_panda_grasp.gym_env import GraspGymEnv, without_warm_start
 from rs_panda_grasp.scripted import nominal_hand_rotation
 from rs_panda_grasp.threads import single_blas_thread
 from rs_panda_grasp.training.config import Stage
+from rs_panda_grasp.training.dagger_checkpoint import SacDaggerProgress, load_sac_round, save_sac_round
 from rs_panda_grasp.training.dagger_episodes import Episode, Normalizer, collect_episode
 from rs_panda_grasp.training.pretrain import (
     SEED_BASE,
     UNTRAINED_EPISODES,
     PretrainResult,
     deterministic_success,
+    record_before,
     regress,
     set_obs_statistics,
 )
@@ -69,6 +72,13 @@ class SB3Actor:
             return th.cat([mean, log_std_out], dim=1)
 
         return regress(list(actor.parameters()), mean_and_log_std, obs, targets, cfg.epochs, cfg, rng)
+
+    def snapshot(self) -> Any:
+        """What a saved DAgger round keeps of the actor (the fit touches its weights only)."""
+        return copy.deepcopy(self.model.actor.state_dict())
+
+    def restore(self, snapshot: Any) -> None:
+        self.model.actor.load_state_dict(snapshot)
 
     def held(self) -> Any:
         m = self.model
@@ -124,6 +134,21 @@ class SBXActor:
         self.model.policy.actor_state = state.replace(params=params)
         return loss_value
 
+    def snapshot(self) -> Any:
+        """The actor's train state as bytes, and the policy's sampling keys (its sampled actions follow them)."""
+        from flax import serialization
+
+        policy = self.model.policy
+        return {"actor_state": serialization.to_bytes(policy.actor_state), "key": np.asarray(policy.key), "noise_key": np.asarray(policy.noise_key)}
+
+    def restore(self, snapshot: Any) -> None:
+        import jax.numpy as jnp
+        from flax import serialization
+
+        policy = self.model.policy
+        policy.actor_state = serialization.from_bytes(policy.actor_state, snapshot["actor_state"])
+        policy.key, policy.noise_key = jnp.asarray(snapshot["key"]), jnp.asarray(snapshot["noise_key"])
+
     def held(self) -> Any:
         return self.model.policy.actor_state, self.model.ent_coef_state
 
@@ -167,41 +192,45 @@ def warm_critics(model: Any, updates: int) -> float | None:
     return float(np.mean(window)) if window else None
 
 
-def pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], None] = print, warm: bool = False) -> PretrainResult:
+def pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], None] = print, warm: bool = False,
+                 rounds_folder: Path | None = None) -> PretrainResult:
     """Clone the scripted grasp into a SAC ``model``'s actor, fill its replay buffer, fit its critics.
 
     ``warm``: the model was warm-started: the policy acts from round 0 and the observation statistics stay.
+    ``rounds_folder``: each finished round is saved there and a later call resumes after the latest
+    (training/dagger_checkpoint.py), to the same actor, buffer and critics as a run never stopped.
     """
     with single_blas_thread():  # the teacher's labels the same on any machine (rs_panda_grasp/threads.py)
-        return _pretrain_sac(model, vecnorm, stage, log, warm)
+        return _pretrain_sac(model, vecnorm, stage, log, warm, rounds_folder)
 
 
-def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], None], warm: bool) -> PretrainResult:
+def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], None], warm: bool, rounds_folder: Path | None) -> PretrainResult:
     cfg: PretrainSection = stage.section("pretrain")
     seed = stage.settings.seed
     gamma = float(stage.algo_params["gamma"])
     rng = np.random.default_rng(seed)
     th.manual_seed(seed)
     actor = actor_of(model)
+    done = load_sac_round(rounds_folder, actor.restore, vecnorm, rng) if rounds_folder is not None else None
     options = without_warm_start(stage.settings.env_options)  # the task's own starts, its observation errors
     env = GraspGymEnv(task=stage.settings.env, **options)
-    t0 = time.perf_counter()
-    episodes: list[Episode] = []
-    rounds: list[dict[str, Any]] = []
+    t0 = time.perf_counter() - (done.wall_seconds if done else 0.0)
     try:
-        normalize_before = Normalizer.of(vecnorm)
+        if done is None:
+            done = SacDaggerProgress()
+            normalize_before = Normalizer.of(vecnorm)
 
-        def act_before(obs: np.ndarray) -> np.ndarray:
-            return model.predict(normalize_before(obs[None, :].astype(np.float32)), deterministic=True)[0].reshape(-1)
+            def act_before(obs: np.ndarray) -> np.ndarray:
+                return model.predict(normalize_before(obs[None, :].astype(np.float32)), deterministic=True)[0].reshape(-1)
 
-        before = deterministic_success(act_before, env, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
-        env_steps = before["env_steps"]
-        who_before = "warm-started policy" if warm else "untrained policy"
-        rounds.append({"round": "before", "actor": f"{who_before} (deterministic)", "episodes": before["episodes"],
-                       "success_rate": before["success_rate"], "dataset": 0, "actor_loss": None})
-        log(f"  pretrain: the {who_before} lifts {before['successes']}/{before['episodes']}")
+            before = deterministic_success(act_before, env, min(UNTRAINED_EPISODES, cfg.episodes_per_round), seed)
+            done.env_steps = before["env_steps"]
+            done.rounds.append(record_before(before, warm, log))
+        else:
+            log(f"  pretrain: resuming after round {done.next_round - 1} of {cfg.rounds} ({rounds_folder})")
         nominal = nominal_hand_rotation(env.env)  # q0's hand rotation, as the PPO teacher holds it
-        for r in range(cfg.rounds):
+        episodes = done.episodes
+        for r in range(done.next_round, cfg.rounds):
             policy_acts = not (r == 0 and not warm)
             by_mean = policy_acts and r >= cfg.rounds - cfg.mean_rounds
             normalize = Normalizer.of(vecnorm)
@@ -213,15 +242,18 @@ def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], N
             seeds = [SEED_BASE + 100_000 * seed + len(episodes) + i for i in range(cfg.episodes_per_round)]
             round_episodes = [collect_episode(env, cfg.teacher, nominal, act if policy_acts else None, s, gamma) for s in seeds]
             episodes.extend(round_episodes)
-            env_steps += sum(len(e.obs) for e in round_episodes)
+            done.env_steps += sum(len(e.obs) for e in round_episodes)
             data_obs = np.concatenate([e.obs for e in episodes])
             if not warm:
                 set_obs_statistics(vecnorm, data_obs)
             loss = actor.fit(vecnorm.normalize_obs(data_obs), np.concatenate([e.labels for e in episodes]), cfg.log_std, cfg, rng)
             who = "script" if not policy_acts else ("policy (mean)" if by_mean else "policy (sampled)")
             successes = sum(e.success for e in round_episodes)
-            rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
-                           "dataset": len(data_obs), "actor_loss": loss})
+            done.rounds.append({"round": r, "actor": who, "episodes": cfg.episodes_per_round, "success_rate": successes / cfg.episodes_per_round,
+                                "dataset": len(data_obs), "actor_loss": loss})
+            done.next_round, done.wall_seconds = r + 1, time.perf_counter() - t0
+            if rounds_folder is not None:
+                save_sac_round(rounds_folder, done, actor.snapshot(), vecnorm, rng)
             log(f"  pretrain round {r}: {who} lifted {successes}/{cfg.episodes_per_round}, dataset {len(data_obs):,}, actor mse {loss:.4f}")
     finally:
         env.close()
@@ -230,4 +262,4 @@ def _pretrain_sac(model: Any, vecnorm: Any, stage: Stage, log: Callable[[str], N
     critics = "" if critic_loss is None else (f"; {cfg.critic_updates:,} critic updates, critic loss {critic_loss:.3f} "
                                               f"over the last {min(CRITIC_LOSS_WINDOW, cfg.critic_updates)}")
     log(f"  pretrain: {stored:,} transitions in the replay buffer{critics}")
-    return PretrainResult(env_steps, len(episodes), rounds, critic_loss, time.perf_counter() - t0)
+    return PretrainResult(done.env_steps, len(episodes), done.rounds, critic_loss, time.perf_counter() - t0)

@@ -8,7 +8,7 @@ A stage's folder, ``runs/<run>/<stage>/``, ends up holding::
     progress.csv                   learning curve, one row per ``log_every`` steps (training/progress.py)
     tensorboard/                   SB3's logger in tensorboard format, plus our grasp/* scalars
     pretrain.json                  with pretrain.rounds > 0: the DAgger rounds (training/pretrain.py)
-    pretrain_rounds/round_<r>/     PPO's DAgger after its latest round, until step_0 exists (training/dagger_checkpoint.py)
+    pretrain_rounds/round_<r>/     DAgger (PPO's or SAC's) after its latest round, until step_0 exists (training/dagger_checkpoint.py)
     checkpoints/step_<N>/          model.zip, vecnormalize.pkl, checkpoint.json (+ replay_buffer.pkl, SAC)
     final/                         the same, at the end of the stage; with ``select: best``, a copy
                                    of the best-evaluated checkpoint (last/ then holds the last
@@ -181,11 +181,9 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
                 from rs_panda_grasp.training.pretrain_sac import pretrain_sac
 
-                rounds_folder = stage_dir / DAGGER_FOLDER
-                if stage.algo == "ppo":  # each round saved: a rerun after an interrupt goes on from the latest
-                    result = pretrain(model, vecnorm, stage, log, warm=ckpt is not None, rounds_folder=rounds_folder)
-                else:
-                    result = pretrain_sac(model, vecnorm, stage, log, warm=ckpt is not None)
+                rounds_folder = stage_dir / DAGGER_FOLDER  # each round saved: a rerun after an interrupt goes on from the latest
+                clone = pretrain if stage.algo == "ppo" else pretrain_sac
+                result = clone(model, vecnorm, stage, log, warm=ckpt is not None, rounds_folder=rounds_folder)
                 write_result(result, stage_dir / "pretrain.json")
                 wall_offset = result.wall_seconds
                 # step_0 holds the cloned policy (and SAC's buffer of demonstrations): resuming skips
@@ -195,6 +193,8 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             cloned = stage.section("pretrain").rounds > 0
             origin = f"{ckpt.directory}{' after DAgger on it' if cloned else ''}" if ckpt else ("the cloned script" if cloned else "scratch")
             log(f"  starting from {origin}")
+        if models.has_a_policy_from_the_start(stage, start):
+            models.act_from_the_first_step(model)  # not SB3's uniform actions until learning_starts
         model.set_logger(configure(str(stage_dir / "tensorboard"), ["tensorboard"]))
         curve = LearningCurve(stage_dir / "progress.csv", cfg.log_every, wall_offset)
         keep_buffer = stage.algo == "sac" and cfg.save_replay_buffer
