@@ -22,7 +22,7 @@ from typing import Any
 
 import yaml
 
-from rs_panda_grasp.files import FolderBusy, output_folder
+from rs_panda_grasp.files import FolderBusy, output_folder, output_problem
 from rs_panda_grasp.tasks.options import START_DISTRIBUTION_KEYS, randomises
 from rs_panda_grasp.training.config import (
     CONFIGS_DIR,
@@ -63,6 +63,9 @@ def check_existing_output(cur: Curriculum, runs_dir: Path, ignore: tuple[str, ..
     """Refuse to continue a run whose finished or started stages were made by a different config
     (keys in ``ignore`` may differ: ``--reselect`` changes the selection keys only)."""
     for stage in cur.stages:
+        problem = output_problem(runs_dir / cur.run / stage.name, folder=True)  # a file where a folder goes, /proc
+        if problem:
+            raise ConfigError(f"{cur.path}: stages[{stage.index}]: cannot write the stage's folder: {problem}")
         existing = runs_dir / cur.run / stage.name / "stage.yaml"
         if not existing.is_file():
             continue

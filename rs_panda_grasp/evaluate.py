@@ -15,11 +15,9 @@ saved normalisation. Reported (and written as JSON, with the environment it ran 
 * mean |qddot| over arm joints and steps, and torque smoothness: mean |tau_t - tau_{t-1}|
   of the commanded arm torques between policy steps, N m (Figs. 8-9); steps with an obstacle collision, episodes with any;
 * time to first lift: seconds from the start to the first successful step (successful episodes);
-* how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or
-  lifted above the success height without both finger pads on the object (a tilted grasp held by a
-  finger's body: the paper's success, as robosuite's grasp check, counts the pads);
-* on a mixed scene (``PandaGraspAnyObject``), the object each episode drew and the successes and
-  failure kinds per object (``per_object``).
+* how each failed episode failed (:func:`failure_kind`): never grasped, grasped but not lifted, or lifted
+  without both finger pads on the object (a tilted grasp held by a finger's body; success counts the pads);
+* on a mixed scene (``PandaGraspAnyObject``), each episode's object and the results per object (``per_object``).
 
 ``--perturb`` adds what a real cell departs from the training one by (command latency, object-position
 and velocity sensing errors, object mass, grasp friction; :mod:`rs_panda_grasp.perturbations`).
@@ -365,7 +363,7 @@ def evaluate(
 
 
 def main(argv: list[str] | None = None) -> int:
-    from rs_panda_grasp.files import atomic_write_json, output_file
+    from rs_panda_grasp.files import atomic_write_json, atomic_write_npz, result_file
     from rs_panda_grasp.provenance import software_environment
     from rs_panda_grasp.policies import add_rollout_arguments, parse_env_options
 
@@ -374,25 +372,26 @@ def main(argv: list[str] | None = None) -> int:
     add_rollout_arguments(parser, episodes=100, seed=HELD_OUT_SEED)
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--trace", type=output_file, help="also save joint velocities and torques of the first episode (.npz)")
+    parser.add_argument("--trace", type=result_file(".npz"), help="also save joint velocities and torques of the first episode (a .npz file)")
     parser.add_argument("--perturb", action="append", metavar="KEY=VALUE",
                         help="a departure from the training cell, repeatable (rs_panda_grasp/perturbations.py): action_delay, "
                              "object_position_noise, object_position_bias, joint_velocity_noise, object_mass_scale, grasp_friction_scale")
     args = parser.parse_args(argv)
     try:
-        result = evaluate(
-            args.checkpoint, args.env, parse_env_options(args.env_option), args.episodes, args.seed,
-            args.workers, trace=bool(args.trace), perturbations=parse_env_options(args.perturb, what="perturbation"),
-        )
+        result = evaluate(args.checkpoint, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.workers,
+                          trace=bool(args.trace), perturbations=parse_env_options(args.perturb, what="perturbation"))
     except (FileNotFoundError, ValueError, TypeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     trace = result.pop("trace", None)
     print(format_result(result))
-    if args.json:
-        atomic_write_json(args.json, {**result, "environment": software_environment()}, make_parents=True)
-    if args.trace and trace is not None:
-        np.savez(args.trace, **trace)
+    try:
+        if args.json:
+            atomic_write_json(args.json, {**result, "environment": software_environment()}, make_parents=True)
+        if args.trace and trace is not None:
+            atomic_write_npz(args.trace, trace)
+    except OSError as error:  # checked up front; a disk filled or a folder removed meanwhile still ends in one line
+        return print(f"error: {error.filename or ''}: {error.strerror or error}", file=sys.stderr) or 2
     return 0
 
 

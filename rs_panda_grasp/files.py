@@ -34,6 +34,11 @@ def output_problem(path: str | Path, folder: bool = False) -> str | None:
         return f"{path}: {parent} is a file, not a folder"
     if not os.access(parent, os.W_OK | os.X_OK):
         return f"{path}: {parent} is not writable"
+    try:  # os.access lets root through where writing then fails (/proc, /sys, a read-only mount): try it
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as error:
+        return f"{path}: cannot create files in {parent} ({error.strerror or error})"
     return None
 
 
@@ -43,6 +48,33 @@ def output_file(value: str) -> str:
     if problem:
         raise argparse.ArgumentTypeError(problem)
     return value
+
+
+#: What a stage or checkpoint folder holds of its own (training/stage.py, training/checkpoints.py): a command's
+#: result file must never replace one of them.
+STAGE_RECORDS = ("eval.json", "selection.json", "stage.yaml", "checkpoint.json", "progress.csv", "environment.json",
+                 "pretrain.json", "DONE", "model.zip", "vecnormalize.pkl", "replay_buffer.pkl")
+
+
+def result_file(suffix: str) -> Callable[[str], str]:
+    """argparse ``type`` of a result file (``--json``, ``--trace``): writable, ending in ``suffix``, and neither one of
+    a stage's own records nor inside a checkpoint folder (an evaluation once replaced a stage's weights so)."""
+
+    def check(value: str) -> str:
+        path = Path(value)
+        problem = output_problem(path)
+        in_stage = (path.parent / "stage.yaml").is_file() or (path.parent / "model.zip").is_file()
+        if problem is None and path.suffix.lower() != suffix:
+            problem = f"{value}: must end in {suffix}"
+        elif problem is None and path.name in STAGE_RECORDS and in_stage:
+            problem = f"{value}: one of the stage's own records; write the result beside it under another name"
+        elif problem is None and (path.parent / "model.zip").is_file():
+            problem = f"{value}: inside a checkpoint folder ({path.parent}); write the result elsewhere"
+        if problem:
+            raise argparse.ArgumentTypeError(problem)
+        return value
+
+    return check
 
 
 def output_folder(value: str) -> Path:
@@ -76,6 +108,14 @@ def atomic_file(path: str | Path, write: Callable[[Path], Any]) -> None:
 def atomic_write_text(path: str | Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically."""
     atomic_file(path, lambda tmp: tmp.write_text(text))
+
+
+def atomic_write_npz(path: str | Path, arrays: dict[str, Any]) -> None:
+    """``np.savez`` to ``path`` (parent folders made), whole or not at all."""
+    import numpy as np
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    atomic_file(path, lambda tmp: np.savez(tmp, **arrays))
 
 
 def atomic_write_json(path: str | Path, data: Any, make_parents: bool = False) -> None:

@@ -260,7 +260,7 @@ def seed_argument(value: str) -> int:
 def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bool = True) -> None:
     """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output
     (``json_output`` False: the command writes one JSON per row under its ``--out`` instead)."""
-    from rs_panda_grasp.files import output_file
+    from rs_panda_grasp.files import result_file
 
     parser.add_argument("--env", help="task name (default: the policy's training env, with its training options; "
                                       "naming any env, the same one included, starts from that env's defaults)")
@@ -269,4 +269,4 @@ def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bo
     parser.add_argument("--episodes", type=int, default=episodes, help=f"deterministic episodes (default {episodes})")
     parser.add_argument("--seed", type=seed_argument, default=seed, help=f"episode i has seed SEED + i (default {seed}{', held out of training' if seed == HELD_OUT_SEED else ''})")
     if json_output:
-        parser.add_argument("--json", type=output_file, help="also write the result here (JSON)")
+        parser.add_argument("--json", type=result_file(".json"), help="also write the result here (a .json file)")

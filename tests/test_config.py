@@ -294,3 +294,38 @@ def test_every_stage_key_has_a_doc_and_a_default_that_passes_its_check():
         for key, value in default.items():
             if value is not None or key != "timesteps":  # timesteps: required, no default
                 assert checks[key](value) is None, f"{section.__name__}.{key} = {value!r}"
+
+
+def test_a_warm_start_whose_networks_differ_is_refused_before_anything_runs(tmp_path, capsys):
+    """The weights are copied as they are: other layer sizes crashed after the earlier stages trained, and
+    another activation trained silently on weights made for the first."""
+    shipped = Path(__file__).resolve().parents[1] / "runs" / "recommended" / "base"
+
+    def config(stages):
+        path = tmp_path / "c.yaml"
+        path.write_text(yaml.safe_dump({"run": "c", "stages": stages}))
+        return path
+
+    with pytest.raises(ConfigError, match=r"stages\[1\]\.policy: pi \[32, 32\] against \[64, 64\] in stage 'a', which it starts from: a warm start copies"):
+        load_config(config([{"name": "a", "timesteps": 100}, {"name": "b", "start_from": "a", "timesteps": 100, "policy": {"pi": [32, 32]}}]))
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.policy: pi \[64, 64\] against \[256, 256\], vf \[128, 128\] against \[256, 256\], squash True against 'env' in the checkpoint"):
+        load_config(config([{"name": "b", "start_from": str(shipped), "timesteps": 100}]))
+    with pytest.raises(ConfigError, match=r"activation 'tanh' against 'relu'"):
+        load_config(config([{"name": "b", "start_from": str(shipped), "timesteps": 100,
+                             "policy": {"pi": [256, 256], "vf": [256, 256], "activation": "tanh"}}]))
+    with pytest.raises(ConfigError, match=r"squash False against True"):
+        load_config(config([{"name": "a", "timesteps": 100}, {"name": "b", "start_from": "a", "timesteps": 100, "policy": {"squash": False}}]))
+    # the networks alike, anything else may change (the point of a fine-tune)
+    same = load_config(config([{"name": "b", "start_from": str(shipped), "timesteps": 100,
+                                "policy": {"pi": [256, 256], "vf": [256, 256], "squash": "env", "log_std_init": -1.0}}]))
+    assert same.stages[0].start_path is not None
+    assert main([str(config([{"name": "a", "timesteps": 100}, {"name": "b", "start_from": "a", "timesteps": 100, "policy": {"pi": [32]}}])),
+                 "--runs-dir", str(tmp_path / "runs")]) == 2
+    assert "stages[1].policy: pi [32]" in capsys.readouterr().err and not (tmp_path / "runs").exists()
+
+
+def test_a_file_where_a_stage_folder_goes_is_refused_by_check(tmp_path, capsys):
+    (tmp_path / "rf").mkdir()
+    (tmp_path / "rf" / "smoke").write_text("")
+    assert main([str(Path(__file__).resolve().parents[1] / "configs" / "smoke.yaml"), "--check", "--runs-dir", str(tmp_path / "rf")]) == 2
+    assert "stages[0]: cannot write the stage's folder: " in capsys.readouterr().err

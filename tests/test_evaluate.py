@@ -1,6 +1,7 @@
 """Evaluation metrics and JSON on built-in policies (checkpoint evaluation: test_checkpoints.py)."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -294,3 +295,33 @@ def test_an_existing_output_file_is_overwritten_and_a_missing_folder_made(tmp_pa
     assert output_problem(tmp_path, folder=True) is None
     assert output_problem(tmp_path / "old.json", folder=True) == f"{tmp_path / 'old.json'} is a file, not a folder"
     assert output_problem(tmp_path / "old.json" / "x.json") == f"{tmp_path / 'old.json' / 'x.json'}: {tmp_path / 'old.json'} is a file, not a folder"
+
+
+def test_result_files_are_refused_where_they_would_replace_a_stage_s_own_files(tmp_path, capsys):
+    """An evaluation's --json once replaced a stage's eval.json, a checkpoint's metadata, even its model.zip; root's
+    os.access passed /proc, so the JSON was lost after every episode ran. All refused before anything runs."""
+    import shutil
+
+    from rs_panda_grasp.evaluate import main
+    from rs_panda_grasp.files import output_problem
+
+    stage = tmp_path / "base"
+    shutil.copytree(Path(__file__).resolve().parents[1] / "runs" / "recommended" / "base", stage)
+    before = {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()}
+    for flag, target, problem in (
+        ("--json", stage / "eval.json", "one of the stage's own records"),
+        ("--json", stage / "final" / "checkpoint.json", "one of the stage's own records"),
+        ("--json", stage / "final" / "model.zip", "must end in .json"),
+        ("--json", stage / "final" / "result.json", "inside a checkpoint folder"),
+        ("--trace", tmp_path / "trace.txt", "must end in .npz"),  # np.savez would have written trace.txt.npz
+        ("--json", "/proc/no_such/out.json", "cannot create files in /proc"),
+    ):
+        with pytest.raises(SystemExit) as stop:
+            main([str(stage), "--episodes", "1", "--workers", "1", flag, str(target)])
+        assert stop.value.code == 2 and problem in capsys.readouterr().err
+    assert {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()} == before
+    assert output_problem("/sys/no_such.json") is not None  # root may "access" /sys, but cannot create files there
+    # beside the records, under another name, is fine; the trace's new folder is made
+    assert main(["scripted", "--env", "PandaGraspCube", "--env-option", "horizon=20", "--episodes", "1", "--workers", "1",
+                 "--json", str(stage / "eval_extra.json"), "--trace", str(tmp_path / "new" / "t.npz")]) == 0
+    assert (stage / "eval_extra.json").is_file() and np.load(tmp_path / "new" / "t.npz")["torque"].shape[0] == 20

@@ -305,6 +305,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 elif _sac_backend(earlier[start].config) != _sac_backend(cfg):
                     fail(f"{where}.start_from", f"stage {start!r} trained sac on {_sac_backend(earlier[start].config)}, "
                          f"this stage uses sac.backend {_sac_backend(cfg)}")
+                elif mismatch := policy_mismatch(earlier[start].config.get("policy", {}), cfg["policy"], cfg["algo"]):
+                    fail(f"{where}.policy", f"{mismatch} in stage {start!r}, which it starts from: {WARM_START_NOTE}")
             elif start == name or any(s.get("name") == start for s in stages_raw[i:] if isinstance(s, dict)):
                 fail(f"{where}.start_from", f"stage {start!r} does not come before this stage")
             elif check_checkpoints:
@@ -312,6 +314,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg))
                 if problem:
                     fail(f"{where}.start_from", problem)
+                elif mismatch := policy_mismatch(_checkpoint_policy(start_path), cfg["policy"], cfg["algo"]):
+                    fail(f"{where}.policy", f"{mismatch} in the checkpoint {start!r}, which it starts from: {WARM_START_NOTE}")
                 # resolved for loading; stage.yaml keeps the path as written, so that a shipped run
                 # (runs/recommended/base) means the same in any clone of the repository
                 start_path = start_path.resolve()
@@ -362,6 +366,32 @@ def _checkpoint_problem(path: Path, algo: str, backend: str | None = None) -> st
     if backend is not None and _sac_backend(ckpt.stage_config) != backend:
         return f"checkpoint {str(path)!r} was trained with sac on {_sac_backend(ckpt.stage_config)}, this stage uses sac.backend {backend}"
     return None
+
+
+#: The policy keys a warm start must share with its start: the networks' shapes and what their outputs mean
+#: (the weights are copied as they are; SAC has no ``squash`` choice).
+WARM_START_POLICY_KEYS = {"ppo": ("pi", "vf", "activation", "squash"), "sac": ("pi", "qf", "activation")}
+WARM_START_NOTE = "a warm start copies the networks as they are (copy its policy: section)"
+
+
+def policy_mismatch(start_policy: Mapping[str, Any], policy: Mapping[str, Any], algo: str) -> str | None:
+    """What of ``policy`` differs from the policy section a warm start's weights were trained with (None: nothing)."""
+
+    def same(key: str) -> bool:
+        if key == "squash":
+            return squash_mode(dict(start_policy)) == squash_mode(dict(policy))
+        return list(start_policy[key]) == list(policy[key]) if key in ("pi", "vf", "qf") else start_policy[key] == policy[key]
+
+    keys = [k for k in WARM_START_POLICY_KEYS[algo] if k in start_policy and k in policy and not same(k)]
+    if not keys:
+        return None
+    return ", ".join(f"{k} {policy[k]!r} against {start_policy[k]!r}" for k in keys)
+
+
+def _checkpoint_policy(path: Path) -> Mapping[str, Any]:
+    from rs_panda_grasp.training.checkpoints import resolve_checkpoint
+
+    return resolve_checkpoint(path).stage_config.get("policy") or {}
 
 
 #: Where the shipped configs live: configs/ beside the package.

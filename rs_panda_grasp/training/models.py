@@ -12,7 +12,7 @@ from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from rs_panda_grasp.training.algorithms import activation_class, algorithm_class
-from rs_panda_grasp.training.checkpoints import ACTING_OVERRIDE, Checkpoint
+from rs_panda_grasp.training.checkpoints import ACTING_OVERRIDE, Checkpoint, CheckpointError
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.envs import configure_normalizer
 from rs_panda_grasp.training.policy import TanhGaussianActorCriticPolicy
@@ -60,7 +60,11 @@ def load_weights(model: BaseAlgorithm, model_zip: Path) -> None:
     learned tensors that ``load`` would restore (not used: it also restores the old hyperparameters).
     """
     _, params, variables = load_from_zip_file(model_zip, device=model.device)
-    model.set_parameters(params, exact_match=True, device=model.device)
+    try:
+        model.set_parameters(params, exact_match=True, device=model.device)
+    except RuntimeError as error:  # the config check compares the policy sections; this is what slips past it
+        first = str(error).strip().splitlines()
+        raise CheckpointError(f"{model_zip}: its networks do not fit this stage's policy ({first[1].strip() if len(first) > 1 else first[0]})") from None
     for name, value in (variables or {}).items():
         recursive_setattr(model, f"{name}.data", value.data)
 
