@@ -35,12 +35,11 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.evaluate import evaluate
+from rs_panda_grasp.points import check_point, evaluation_settings, reusable
 
 USAGE_EXIT = 2
 #: The success rate a policy must keep (issue 8's bar on R) for the envelope to count a value as held.
 DEFAULT_THRESHOLD = 0.95
-#: The settings a reused point file must match (the rest of an evaluation's JSON is its outcome).
-SETTINGS = ("checkpoint", "env", "env_options", "perturbations", "seed", "episodes")
 
 
 def axis_kind(key: str) -> str:
@@ -78,23 +77,6 @@ def point_settings(env_options: dict, perturbations: dict, key: str, value: Any)
     options, perturb = dict(env_options), dict(perturbations)
     (perturb if axis_kind(key) == "perturbation" else options)[key] = value
     return options, perturb
-
-
-def _as_json(value: Any) -> str:
-    return json.dumps(json.loads(json.dumps(value, default=str)), sort_keys=True)
-
-
-def reusable(path: Path, expected: dict[str, Any]) -> dict | None:
-    """The evaluation stored at ``path`` if it ran with ``expected``'s settings (:data:`SETTINGS`);
-    ``None`` if there is none; ``ValueError`` naming what differs if it ran otherwise (it is kept)."""
-    if not path.is_file():
-        return None
-    stored = json.loads(path.read_text())
-    differs = [k for k in SETTINGS if _as_json(stored.get(k)) != _as_json(expected[k])]
-    if differs:
-        raise ValueError(f"{path} was evaluated with other settings ({', '.join(differs)}); "
-                         "choose another --out or remove it")
-    return stored
 
 
 def held_up_to(results: dict[str, dict], values: list[Any], threshold: float) -> Any | None:
@@ -165,12 +147,10 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
     result, policy -> the value of ``key`` its stage trained with or ``None``).
 
     Everything is checked before the first episode: the policies load, every point's options build its
-    task, its perturbations parse, and a point file already in ``out`` ran with the same settings."""
-    from rs_panda_grasp.evaluate import episode_task
+    task, its perturbations parse (a dynamics one with no hard reset), and a point file already in ``out``
+    ran with the same settings."""
     from rs_panda_grasp.files import atomic_write_json
-    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import check_episode_counts, load
-    from rs_panda_grasp.training.config import check_env_options
 
     check_episode_counts(episodes, workers)
     if len(set(policies)) != len(policies):
@@ -190,20 +170,12 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
     for policy, probe in probes.items():
         for value in values:
             options, perturb = point_settings(env_options, perturbations, key, value)
-            task, resolved = episode_task(probe, env, options)
-            problem = None
             try:
-                perturb = Perturbations.parse(perturb).as_dict()
+                task, resolved, perturb = check_point(probe, env, options, perturb, built)
             except (TypeError, ValueError) as error:
-                problem = str(error)
-            if problem is None and _as_json([task, resolved]) not in built:
-                problem = check_env_options(task, resolved)
-                built.add(_as_json([task, resolved]))
-            if problem is not None:
-                raise ValueError(f"--axis {key} {value_label(value)} for {policy}: {problem}")
+                raise ValueError(f"--axis {key} {value_label(value)} for {policy}: {error}") from None
             path = point_path(out, policy, key, value) if out is not None else None
-            expected = {"checkpoint": policy, "env": task, "env_options": resolved, "perturbations": perturb,
-                        "seed": seed, "episodes": episodes}
+            expected = evaluation_settings(policy, task, resolved, perturb, seed, episodes)
             plan.append((policy, value, options, perturb, path, reusable(path, expected) if path else None))
     results: dict[str, dict[str, dict]] = {policy: {} for policy in policies}
     for policy, value, options, perturb, path, stored in plan:

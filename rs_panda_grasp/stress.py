@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.evaluate import FAILURE_KINDS, evaluate
+from rs_panda_grasp.points import check_point
 
 #: The standard conditions, each one perturbation (name -> options). The latencies are 1, 2 and 5
 #: policy steps (4, 8, 20 ms); a wired camera gives millimetres of jitter and a calibration
@@ -70,9 +71,16 @@ def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed:
            conditions: list[str], out: Path | None, log=print) -> dict[str, dict]:
     """Evaluate ``policy`` under each named condition; returns condition -> evaluation result."""
     from rs_panda_grasp.files import atomic_write_json
-    from rs_panda_grasp.policies import check_episode_counts
+    from rs_panda_grasp.policies import check_episode_counts, load
 
     check_episode_counts(episodes, workers)  # before the first condition, not after it
+    probe = load(policy)
+    built: set[str] = set()
+    for name in conditions:  # every condition, before the first runs
+        try:
+            check_point(probe, env, dict(env_options), CONDITIONS[name], built)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"condition {name}: {error}") from None
     results: dict[str, dict] = {}
     for name in conditions:
         result = evaluate(policy, env, dict(env_options), episodes, seed, workers, perturbations=CONDITIONS[name])

@@ -131,3 +131,11 @@ def test_a_checkpoint_reports_the_value_it_trained_with():
     assert results[str(SHIPPED_BASE)]["0.04"]["env_options"]["joint_noise"] == 0.04
     summary = E.summary("joint_noise", [0.04], results, trained, 0.95)
     assert "(trained with joint_noise=0.02)" in summary
+
+
+def test_a_hard_reset_is_refused_at_a_dynamics_point_before_the_first_point_runs(tmp_path, monkeypatch):
+    monkeypatch.setattr(E, "evaluate", _no_evaluation)
+    with pytest.raises(ValueError, match=r"^--axis object_mass_scale 2.0 for scripted: dynamics perturbations need hard_reset=False"):
+        E.envelope(["scripted"], "object_mass_scale", [1.0, 2.0], "PandaGraspCube", {"hard_reset": True}, {}, 1, 0, 1,
+                   tmp_path / "out")
+    assert not (tmp_path / "out").exists()
