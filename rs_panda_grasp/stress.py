@@ -8,7 +8,14 @@ unperturbed cell first, then one perturbation at a time, :mod:`rs_panda_grasp.pe
 on the same episode seeds, so every row differs from the first by its perturbation alone. Prints a
 markdown table (successes, 95% Wilson interval, the change against the unperturbed row, how the
 failures failed and, on a mixed scene, each object's successes) and, with ``--out``, writes each
-condition's evaluation JSON and ``stress.md`` there. Exit status 2 on bad input, before anything runs.
+condition's evaluation JSON and ``stress.md`` there.
+
+Every condition is checked before the first runs (a mass or friction condition needs
+``hard_reset=False``). A folder given to ``--out`` holds one run's settings (policy, task, options,
+seed, episodes): a rerun with the same settings reuses the conditions already there and runs the
+rest (an interrupted run goes on where it stopped; ``stress.md`` then shows every condition the
+folder holds), a rerun with other settings is refused before anything runs, naming the file and
+what differs. Exit status 2 on bad input, before anything runs.
 """
 
 from __future__ import annotations
@@ -19,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.evaluate import FAILURE_KINDS, evaluate
-from rs_panda_grasp.points import check_point
+from rs_panda_grasp.points import check_point, evaluation_settings, reusable
 
 #: The standard conditions, each one perturbation (name -> options). The latencies are 1, 2 and 5
 #: policy steps (4, 8, 20 ms); a wired camera gives millimetres of jitter and a calibration
@@ -69,26 +76,58 @@ def table(results: dict[str, dict]) -> str:
 
 def stress(policy: str, env: str | None, env_options: dict, episodes: int, seed: int, workers: int | None,
            conditions: list[str], out: Path | None, log=print) -> dict[str, dict]:
-    """Evaluate ``policy`` under each named condition; returns condition -> evaluation result."""
+    """Evaluate ``policy`` under each named condition; returns condition -> evaluation result.
+
+    Every condition is checked before the first runs. With ``out``, a condition's file already there
+    from a run with these settings is reused (an interrupted run goes on where it stopped), one from
+    other settings is refused before anything runs (``ValueError``, it is kept), and the result also
+    holds, after this run's conditions, the other conditions ``out`` holds: a folder is one run's
+    settings, its table never mixes two."""
     from rs_panda_grasp.files import atomic_write_json
+    from rs_panda_grasp.perturbations import Perturbations
     from rs_panda_grasp.policies import check_episode_counts, load
 
     check_episode_counts(episodes, workers)  # before the first condition, not after it
+    unknown = [c for c in conditions if c not in CONDITIONS]
+    if unknown:
+        raise ValueError(f"unknown condition(s) {', '.join(unknown)}; valid: {', '.join(CONDITIONS)}")
+    if not conditions:
+        raise ValueError("no condition given")
+    twice = sorted({c for c in conditions if conditions.count(c) > 1})
+    if twice:
+        raise ValueError(f"condition(s) {', '.join(twice)} given twice")
     probe = load(policy)
     built: set[str] = set()
+    planned: dict[str, dict] = {}
     for name in conditions:  # every condition, before the first runs
         try:
-            check_point(probe, env, dict(env_options), CONDITIONS[name], built)
+            task, resolved, perturb = check_point(probe, env, dict(env_options), CONDITIONS[name], built)
         except (TypeError, ValueError) as error:
             raise ValueError(f"condition {name}: {error}") from None
+        planned[name] = evaluation_settings(policy, task, resolved, perturb, seed, episodes)
+    stored: dict[str, dict] = {}
+    if out is not None:
+        task, resolved = planned[conditions[0]]["env"], planned[conditions[0]]["env_options"]
+        for name, perturb in CONDITIONS.items():  # the folder's other conditions too: one run's settings
+            expected = planned.get(name) or evaluation_settings(
+                policy, task, resolved, Perturbations.parse(perturb).as_dict(), seed, episodes)
+            if (found := reusable(out / f"{name}.json", expected)) is not None:
+                stored[name] = found
     results: dict[str, dict] = {}
     for name in conditions:
-        result = evaluate(policy, env, dict(env_options), episodes, seed, workers, perturbations=CONDITIONS[name])
-        result.pop("trace", None)
+        result, how = stored.get(name), "reused"
+        if result is None:
+            result = evaluate(policy, env, dict(env_options), episodes, seed, workers, perturbations=CONDITIONS[name])
+            result.pop("trace", None)
+            how = f"{result['wall_seconds']:.0f} s"
+            if out is not None:
+                atomic_write_json(out / f"{name}.json", result, make_parents=True)
         results[name] = result
-        log(f"{name:<22} {result['successes']}/{result['episodes']} ({result['wall_seconds']:.0f} s)")
-        if out is not None:
-            atomic_write_json(out / f"{name}.json", result, make_parents=True)
+        log(f"{name:<22} {result['successes']}/{result['episodes']} ({how})")
+    for name in CONDITIONS:
+        if name in stored and name not in results:
+            results[name] = stored[name]
+            log(f"{name:<22} {stored[name]['successes']}/{stored[name]['episodes']} (kept from an earlier run)")
     return results
 
 
@@ -102,12 +141,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
     parser.add_argument("--conditions", nargs="+", default=list(CONDITIONS), metavar="NAME",
                         help=f"which conditions (default all): {', '.join(CONDITIONS)}")
-    parser.add_argument("--out", type=output_folder, help="write each condition's evaluation JSON and stress.md here")
+    parser.add_argument("--out", type=output_folder, help="write each condition's evaluation JSON and stress.md here; a rerun with the same "
+                             "settings reuses them, one with other settings is refused")
     args = parser.parse_args(argv)
-    unknown = [c for c in args.conditions if c not in CONDITIONS]
     try:
-        if unknown:
-            raise ValueError(f"unknown condition(s) {', '.join(unknown)}; valid: {', '.join(CONDITIONS)}")
         results = stress(args.policy, args.env, parse_env_options(args.env_option), args.episodes, args.seed, args.workers,
                          args.conditions, args.out)
     except (FileNotFoundError, ValueError, TypeError) as error:
@@ -119,7 +156,9 @@ def main(argv: list[str] | None = None) -> int:
             f"{args.seed + args.episodes - 1}, the same in every row\n\n{table(results)}\n")
     print("\n" + text)
     if args.out is not None:
-        (args.out / "stress.md").write_text(text)
+        from rs_panda_grasp.files import atomic_write_text
+
+        atomic_write_text(args.out / "stress.md", text)
     return 0
 
 
