@@ -20,13 +20,17 @@ the key where its stage recorded one, and the last value up to which the policy 
 point's evaluation JSON goes to ``DIR/<policy>/<key>=<value>.json``, plus ``envelope.md`` and
 ``envelope.png``. A rerun with the same ``--out`` reuses the points already there (an interrupted
 sweep goes on where it stopped) and refuses, before anything runs, a point file written with other
-settings. Every policy, value and option is checked before the first episode; exit status 2 on bad
+settings. A policy's folder is named from the path it resolves to (relative to the working folder
+when under it), so ``runs/x/base``, ``runs/x/base/`` and its absolute path are one policy: given twice
+they are refused, across reruns they share their points. Every policy, value and option is checked
+before the first episode (a mass or friction point needs ``hard_reset=False``); exit status 2 on bad
 input.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import re
 import sys
@@ -35,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from rs_panda_grasp.evaluate import evaluate
-from rs_panda_grasp.points import check_point, evaluation_settings, reusable
+from rs_panda_grasp.points import check_point, evaluation_settings, policy_key, reusable
 
 USAGE_EXIT = 2
 #: The success rate a policy must keep (issue 8's bar on R) for the envelope to count a value as held.
@@ -64,8 +68,30 @@ def value_label(value: Any) -> str:
 
 
 def policy_slug(policy: str) -> str:
-    """A folder name for a policy spec: ``runs/recommended/seed_1/base`` -> ``runs_recommended_seed_1_base``."""
-    return re.sub(r"[^A-Za-z0-9.+-]+", "_", policy.strip("/")).strip("_") or "policy"
+    """A folder name for a policy spec: ``runs/recommended/seed_1/base`` -> ``runs_recommended_seed_1_base``.
+    Made from what the spec names (:func:`~rs_panda_grasp.points.policy_key`; relative to the working
+    folder when under it), so two spellings of one checkpoint share one folder and are known as one."""
+    key = policy_key(policy)
+    if Path(key).is_absolute():
+        with contextlib.suppress(ValueError):
+            key = str(Path(key).relative_to(Path.cwd().resolve()))
+    return re.sub(r"[^A-Za-z0-9.+-]+", "_", key.strip("/")).strip("_") or "policy"
+
+
+def check_policies(policies: list[str]) -> None:
+    """Refuse two spellings of one policy (``runs/x/base`` and ``runs/x/base/``, or a relative and an
+    absolute path) and two policies whose point folders would be one: their files would overwrite each other."""
+    keys: dict[str, str] = {}
+    slugs: dict[str, str] = {}
+    for policy in policies:
+        key, slug = policy_key(policy), policy_slug(policy)
+        if key in keys:
+            same = "" if keys[key] == policy else f" (as {keys[key]} and {policy})"
+            raise ValueError(f"policy {policy} is given twice{same}")
+        if slug in slugs:
+            raise ValueError(f"policies {slugs[slug]} and {policy} would share the point folder {slug}: "
+                             "give one of them another path (a link or a copy)")
+        keys[key], slugs[slug] = policy, policy
 
 
 def point_path(out: Path, policy: str, key: str, value: Any) -> Path:
@@ -153,8 +179,7 @@ def envelope(policies: list[str], key: str, values: list[Any], env: str | None, 
     from rs_panda_grasp.policies import check_episode_counts, load
 
     check_episode_counts(episodes, workers)
-    if len(set(policies)) != len(policies):
-        raise ValueError("a policy is given twice")
+    check_policies(policies)
     if not values:
         raise ValueError(f"--axis {key} needs at least one value")
     if len({value_label(v) for v in values}) != len(values):

@@ -5,7 +5,8 @@ result as a JSON file. Two things must hold before the first episode, or a long 
 half way: every point's settings are valid (:func:`check_point`: its task options build, its
 perturbations parse, a dynamics perturbation meets no hard reset), and a file already in ``--out``
 either ran with exactly these settings (reused: an interrupted sweep goes on) or is refused
-(:func:`reusable`), never overwritten or mixed with this run's.
+(:func:`reusable`), never overwritten or mixed with this run's. Policies are compared by what they
+name (:func:`policy_key`), so ``runs/x/base``, ``runs/x/base/`` and its absolute path are one policy.
 """
 
 from __future__ import annotations
@@ -18,13 +19,26 @@ from typing import Any
 SETTINGS = ("checkpoint", "env", "env_options", "perturbations", "seed", "episodes")
 
 
+def policy_key(spec: str) -> str:
+    """What a policy spec names: a built-in as written, a path resolved (trailing slash, ``./``, relative
+    or absolute: one key). :func:`rs_panda_grasp.policies.load` reads built-in names before paths, so do we."""
+    from rs_panda_grasp.policies import BUILTIN
+
+    if spec in BUILTIN or spec.startswith("teacher:"):
+        return spec
+    return str(Path(spec).resolve())
+
+
 def settings_json(value: Any) -> str:
     """One canonical text for a setting as it reads back from JSON (tuples as lists, keys sorted)."""
     return json.dumps(json.loads(json.dumps(value, default=str)), sort_keys=True)
 
 
 def _setting(settings: dict[str, Any], key: str) -> str:
-    return settings_json(settings.get(key))
+    value = settings.get(key)
+    if key == "checkpoint" and isinstance(value, str):
+        value = policy_key(value)
+    return settings_json(value)
 
 
 def evaluation_settings(policy: str, env: str, env_options: dict, perturbations: dict, seed: int, episodes: int) -> dict:

@@ -139,3 +139,29 @@ def test_a_hard_reset_is_refused_at_a_dynamics_point_before_the_first_point_runs
         E.envelope(["scripted"], "object_mass_scale", [1.0, 2.0], "PandaGraspCube", {"hard_reset": True}, {}, 1, 0, 1,
                    tmp_path / "out")
     assert not (tmp_path / "out").exists()
+
+
+def test_two_spellings_of_one_path_are_one_policy_and_one_point_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert E.policy_slug("runs/x/base") == E.policy_slug("runs/x/base/") == E.policy_slug("./runs/x/base") \
+        == E.policy_slug(str(tmp_path / "runs" / "x" / "base")) == "runs_x_base"
+    assert E.policy_slug("scripted") == "scripted" and E.policy_slug("runs/x/base2") != "runs_x_base"
+    monkeypatch.setattr(E, "evaluate", _no_evaluation)
+    for policies in (["runs/x/base", "runs/x/base/"], ["runs/x/base", str(tmp_path / "runs/x/base")]):
+        with pytest.raises(ValueError, match=r"^policy .* is given twice \(as runs/x/base and "):
+            E.envelope(policies, "joint_noise", [0.0], "PandaGraspCube", {}, {}, 1, 0, 1, tmp_path / "out")
+    # two policies whose folders would be one would overwrite each other's points: refused
+    with pytest.raises(ValueError, match="would share the point folder runs_x_base"):
+        E.envelope(["runs/x_base", "runs/x/base"], "joint_noise", [0.0], "PandaGraspCube", {}, {}, 1, 0, 1, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.skipif(not SHIPPED_BASE.is_dir(), reason="the shipped base is not in this checkout")
+def test_a_point_of_one_spelling_is_reused_by_another(tmp_path, monkeypatch):
+    out = tmp_path / "env"
+    monkeypatch.chdir(SHIPPED_BASE.parent)  # the folder is named relative to the working folder: one for both
+    first, _ = E.envelope([str(SHIPPED_BASE)], "joint_noise", [0.0], "PandaGraspCube", {}, {}, 1, 0, 1, out, log=lambda s: None)
+    monkeypatch.setattr(E, "evaluate", _no_evaluation)
+    again, _ = E.envelope(["base/"], "joint_noise", [0.0], "PandaGraspCube", {}, {}, 1, 0, 1, out, log=lambda s: None)
+    assert again["base/"] == first[str(SHIPPED_BASE)]
+    assert [p.name for p in out.iterdir()] == ["base"]
