@@ -46,6 +46,7 @@ from rs_panda_grasp.training.sections import (
     SECTIONS,
     SELECTIONS,
     VEC_ENVS,
+    WARM_START_NOTE,
     NormalizeSection,
     PolicySection,
     PPOSection,
@@ -54,6 +55,7 @@ from rs_panda_grasp.training.sections import (
     SelectionSection,
     StageSection,
     defaults,
+    policy_mismatch,
     schema,
     squash_mode,
 )
@@ -311,11 +313,9 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 fail(f"{where}.start_from", f"stage {start!r} does not come before this stage")
             elif check_checkpoints:
                 start_path = Path(start)
-                problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg))
+                problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg), cfg["policy"])
                 if problem:
-                    fail(f"{where}.start_from", problem)
-                elif mismatch := policy_mismatch(_checkpoint_policy(start_path), cfg["policy"], cfg["algo"]):
-                    fail(f"{where}.policy", f"{mismatch} in the checkpoint {start!r}, which it starts from: {WARM_START_NOTE}")
+                    fail(f"{where}.{'policy' if problem.startswith('policy: ') else 'start_from'}", problem.removeprefix("policy: "))
                 # resolved for loading; stage.yaml keeps the path as written, so that a shipped run
                 # (runs/recommended/base) means the same in any clone of the repository
                 start_path = start_path.resolve()
@@ -350,8 +350,8 @@ def _sac_backend(stage_config: Mapping[str, Any]) -> str | None:
     return (stage_config.get("sac") or {}).get("backend", "sb3")
 
 
-def _checkpoint_problem(path: Path, algo: str, backend: str | None = None) -> str | None:
-    """Why ``path`` is not a loadable checkpoint for ``algo`` (and SAC ``backend``; None if it is)."""
+def _checkpoint_problem(path: Path, algo: str, backend: str | None = None, policy: Mapping[str, Any] | None = None) -> str | None:
+    """Why ``path`` is not a loadable checkpoint for ``algo`` (and SAC ``backend``, and networks as ``policy``'s; None if it is)."""
     from rs_panda_grasp.training.checkpoints import CheckpointError, resolve_checkpoint
 
     if not path.exists():
@@ -365,33 +365,8 @@ def _checkpoint_problem(path: Path, algo: str, backend: str | None = None) -> st
         return f"checkpoint {str(path)!r} was trained with {trained}, this stage uses {algo}"
     if backend is not None and _sac_backend(ckpt.stage_config) != backend:
         return f"checkpoint {str(path)!r} was trained with sac on {_sac_backend(ckpt.stage_config)}, this stage uses sac.backend {backend}"
-    return None
-
-
-#: The policy keys a warm start must share with its start: the networks' shapes and what their outputs mean
-#: (the weights are copied as they are; SAC has no ``squash`` choice).
-WARM_START_POLICY_KEYS = {"ppo": ("pi", "vf", "activation", "squash"), "sac": ("pi", "qf", "activation")}
-WARM_START_NOTE = "a warm start copies the networks as they are (copy its policy: section)"
-
-
-def policy_mismatch(start_policy: Mapping[str, Any], policy: Mapping[str, Any], algo: str) -> str | None:
-    """What of ``policy`` differs from the policy section a warm start's weights were trained with (None: nothing)."""
-
-    def same(key: str) -> bool:
-        if key == "squash":
-            return squash_mode(dict(start_policy)) == squash_mode(dict(policy))
-        return list(start_policy[key]) == list(policy[key]) if key in ("pi", "vf", "qf") else start_policy[key] == policy[key]
-
-    keys = [k for k in WARM_START_POLICY_KEYS[algo] if k in start_policy and k in policy and not same(k)]
-    if not keys:
-        return None
-    return ", ".join(f"{k} {policy[k]!r} against {start_policy[k]!r}" for k in keys)
-
-
-def _checkpoint_policy(path: Path) -> Mapping[str, Any]:
-    from rs_panda_grasp.training.checkpoints import resolve_checkpoint
-
-    return resolve_checkpoint(path).stage_config.get("policy") or {}
+    mismatch = policy and policy_mismatch(ckpt.stage_config.get("policy") or {}, policy, algo)
+    return f"policy: {mismatch} in the checkpoint {str(path)!r}, which it starts from: {WARM_START_NOTE}" if mismatch else None
 
 
 #: Where the shipped configs live: configs/ beside the package.

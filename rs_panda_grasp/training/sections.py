@@ -8,6 +8,7 @@ is the key order of ``stage.yaml``.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -233,3 +234,23 @@ def squash_mode(policy: dict[str, Any]) -> str:
     """A policy section's ``squash``: ``"atanh"`` (true), ``"env"`` (env) or ``"none"`` (false)."""
     squash = policy.get("squash", True)
     return "env" if squash == "env" else ("atanh" if squash else "none")
+
+
+#: The policy keys a warm start must share with its start: the networks' shapes and what their outputs mean
+#: (the weights are copied as they are; SAC has no ``squash`` choice).
+WARM_START_POLICY_KEYS = {"ppo": ("pi", "vf", "activation", "squash"), "sac": ("pi", "qf", "activation")}
+WARM_START_NOTE = "a warm start copies the networks as they are (copy its policy: section)"
+
+
+def policy_mismatch(start_policy: Mapping[str, Any], policy: Mapping[str, Any], algo: str) -> str | None:
+    """What of ``policy`` differs from the policy section a warm start's weights were trained with (None: nothing)."""
+
+    def same(key: str) -> bool:
+        if key == "squash":
+            return squash_mode(dict(start_policy)) == squash_mode(dict(policy))
+        return list(start_policy[key]) == list(policy[key]) if key in ("pi", "vf", "qf") else start_policy[key] == policy[key]
+
+    keys = [k for k in WARM_START_POLICY_KEYS[algo] if k in start_policy and k in policy and not same(k)]
+    if not keys:
+        return None
+    return ", ".join(f"{k} {policy[k]!r} against {start_policy[k]!r}" for k in keys)
