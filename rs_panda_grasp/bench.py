@@ -17,7 +17,6 @@ processes only ever slows a round down, so the best round is the fairest compari
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from collections.abc import Callable
@@ -27,6 +26,8 @@ import numpy as np
 
 #: Every task must run at least this fraction of the nominal cube's rate (issue 3, section 7).
 FLOOR = 0.8
+#: Env steps per measurement and interleaved rounds, unless asked otherwise.
+DEFAULT_STEPS, DEFAULT_REPEATS = 6000, 3
 
 
 def _rate(step: Callable[[], None], reset: Callable[[], None], steps: int, horizon: int = 600) -> float:
@@ -135,6 +136,8 @@ def bench_stock_lift(steps: int, seed: int = 0) -> float:
 
 def run(steps: int, tasks: list[str], repeats: int = 3) -> dict:
     """Every row, best of ``repeats`` interleaved rounds (each task's gym path beside its own bound)."""
+    if steps < 1 or repeats < 1:
+        raise ValueError(f"steps and repeats must be >= 1, got steps={steps}, repeats={repeats}")
     results: dict[str, float] = {}
     meters: dict[str, Callable[[int], float]] = {}
     for name in tasks:
@@ -150,15 +153,19 @@ def run(steps: int, tasks: list[str], repeats: int = 3) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from rs_panda_grasp.files import atomic_write_json, output_file
+    from rs_panda_grasp.policies import count_argument
     from rs_panda_grasp.tasks import TASKS
 
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.bench", description=__doc__.split("\n")[0])
 
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--steps", type=int, default=6000, help="env steps per measurement")
-    parser.add_argument("--repeats", type=int, default=3, help="interleaved rounds over the tasks (best kept)")
-    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
-    parser.add_argument("--json", help="also write the results to this JSON file")
+    parser.add_argument("--steps", type=count_argument, default=DEFAULT_STEPS, help=f"env steps per measurement (default {DEFAULT_STEPS})")
+    parser.add_argument("--repeats", type=count_argument, default=DEFAULT_REPEATS,
+                        help=f"interleaved rounds over the tasks, the best kept (default {DEFAULT_REPEATS})")
+    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS), metavar="TASK",
+                        help=f"tasks to measure (default: all: {', '.join(TASKS)})")
+    parser.add_argument("--json", type=output_file, help="also write the results to this JSON file (checked before measuring)")
     args = parser.parse_args(argv)
     results = run(args.steps, args.tasks, args.repeats)
     nominal = results.get("PandaGraspCube (gym path)")
@@ -174,8 +181,7 @@ def main(argv: list[str] | None = None) -> int:
         verdict = "every task" if not slow else "BELOW: " + ", ".join(slow)
         print(f"{verdict} at >= {FLOOR:.0%} of the nominal cube's gym-path rate")
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(results, f, indent=2)
+        atomic_write_json(args.json, results, make_parents=True)
     return 0
 
 

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import json
 import pstats
 import time
 from collections.abc import Callable
@@ -302,27 +301,30 @@ def profile_ppo(n_envs: int, steps: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    from rs_panda_grasp.files import atomic_write_json, output_file
+    from rs_panda_grasp.policies import count_argument as count
+
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.bench_train", description=__doc__.split("\n\n")[0])
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--env-steps", type=int, default=6000)
-    parser.add_argument("--ppo-envs", type=int, nargs="*", default=[8, 16])
-    parser.add_argument("--subproc-envs", type=int, nargs="*", default=[])
-    parser.add_argument("--sac-envs", type=int, nargs="*", default=[4])
-    parser.add_argument("--rollouts", type=int, default=4, help="timed PPO rollouts of 1,800 steps")
-    parser.add_argument("--sac-steps", type=int, default=2000, help="timed SAC steps")
+    parser.add_argument("--env-steps", type=count, default=6000, help="steps of the env-only and VecEnv-only rows (default %(default)s)")
+    parser.add_argument("--ppo-envs", type=count, nargs="*", default=[8, 16], help="n_envs of the PPO rows, one row each (default %(default)s; none: no PPO rows)")
+    parser.add_argument("--subproc-envs", type=count, nargs="*", default=[], help="n_envs of PPO rows on a SubprocVecEnv (default: none)")
+    parser.add_argument("--sac-envs", type=count, nargs="*", default=[4], help="n_envs of the SAC rows (default %(default)s; none: no SAC rows)")
+    parser.add_argument("--rollouts", type=count, default=4, help="timed PPO rollouts of 1,800 steps (default %(default)s)")
+    parser.add_argument("--sac-steps", type=count, default=2000, help="timed SAC steps (default %(default)s)")
     parser.add_argument("--sac-options", nargs="*", default=list(SAC_OPTIONS), choices=SAC_OPTIONS,
                         help="SAC implementations to measure (default: all)")
-    parser.add_argument("--sac-train-freq", type=int, default=1, help="SAC's train_freq (default: configs/sac_base.yaml's 1)")
+    parser.add_argument("--sac-train-freq", type=count, default=1, help="SAC's train_freq (default: configs/sac_base.yaml's 1)")
     parser.add_argument("--sac-gradient-steps", type=int, default=-1,
                         help="SAC's gradient_steps (default: configs/sac_base.yaml's -1, one per env step collected)")
     parser.add_argument("--ppo-sbx", action="store_true", help="also measure SBX's PPO (JAX; the sbx extra)")
     parser.add_argument("--no-clip-row", action="store_true", help="skip the clipped-Gaussian PPO row")
-    parser.add_argument("--dagger-workers", type=int, nargs="*", default=[],
+    parser.add_argument("--dagger-workers", type=count, nargs="*", default=[],
                         help="also measure DAgger with these pretrain.workers (e.g. 1 2)")
-    parser.add_argument("--dagger-episodes", type=int, default=60,
+    parser.add_argument("--dagger-episodes", type=count, default=60,
                         help="DAgger episodes per round (two rounds; fewer and the workers' start-up dominates)")
-    parser.add_argument("--profile", action="store_true")
-    parser.add_argument("--json", help="also write the rows here")
+    parser.add_argument("--profile", action="store_true", help="also print where a short PPO run spends its time (cProfile)")
+    parser.add_argument("--json", type=output_file, help="also write the rows here (checked before measuring)")
     args = parser.parse_args(argv)
 
     rows: list[dict[str, Any]] = []
@@ -379,8 +381,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.profile:
         profile_ppo(args.ppo_envs[0] if args.ppo_envs else 8, measured)
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(rows, fh, indent=2)
+        atomic_write_json(args.json, rows, make_parents=True)
     return 0
 
 

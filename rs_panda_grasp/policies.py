@@ -257,6 +257,18 @@ def seed_argument(value: str) -> int:
     return seed
 
 
+def count_argument(value: str) -> int:
+    """argparse ``type`` of a count (steps, repeats, envs, rollouts): a whole number >= 1, refused at parse time,
+    since zero measures or runs nothing and would only fail (or print a meaningless 0) after the work before it."""
+    try:
+        count = int(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a count is a whole number >= 1, got {value!r}") from None
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"a count is a whole number >= 1, got {count}")
+    return count
+
+
 def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bool = True) -> None:
     """The options every command that runs a policy shares: env, env options, episodes, seed, JSON output
     (``json_output`` False: the command writes one JSON per row under its ``--out`` instead)."""

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from rs_panda_grasp import bench, bench_train
 
 
@@ -55,3 +57,57 @@ def test_update_ratio_label_counts_updates_as_sb3_runs_them():
     assert bench_train.update_ratio_label(4, 2, 1) == ", one update per 8 env steps"
     assert bench_train.update_ratio_label(4, 4, 8) == ", one update per 2 env steps, 8 per call"
     assert bench_train.update_ratio_label(4, 1, 0) == ", no updates"
+
+
+@pytest.mark.parametrize("argv, wrong", [
+    (["--repeats", "0"], "--repeats"), (["--steps", "0"], "--steps"), (["--steps", "-5"], "--steps"),
+    (["--json", "/"], "--json"), (["--tasks", "NoSuchTask"], "--tasks"),
+])
+def test_bench_refuses_bad_arguments_before_measuring(monkeypatch, capsys, argv, wrong):
+    monkeypatch.setattr(bench, "run", lambda *a, **k: pytest.fail("measured before refusing the arguments"))
+    with pytest.raises(SystemExit) as exit_info:
+        bench.main(argv)
+    assert exit_info.value.code == 2
+    assert f"argument {wrong}" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, wrong", [
+    (["--env-steps", "0"], "--env-steps"), (["--ppo-envs", "2", "0"], "--ppo-envs"), (["--rollouts", "0"], "--rollouts"),
+    (["--sac-envs", "0"], "--sac-envs"), (["--subproc-envs", "-1"], "--subproc-envs"), (["--sac-steps", "0"], "--sac-steps"),
+    (["--dagger-workers", "0"], "--dagger-workers"), (["--json", "/"], "--json"),
+])
+def test_bench_train_refuses_bad_arguments_before_any_row(monkeypatch, capsys, argv, wrong):
+    monkeypatch.setattr(bench_train, "env_only_rate", lambda steps: pytest.fail("a row ran before refusing the arguments"))
+    with pytest.raises(SystemExit) as exit_info:
+        bench_train.main(argv)
+    assert exit_info.value.code == 2
+    assert f"argument {wrong}" in capsys.readouterr().err
+
+
+def test_bench_json_goes_into_a_folder_it_makes(monkeypatch, tmp_path):
+    monkeypatch.setattr(bench, "run", lambda steps, tasks, repeats: {"PandaGraspCube (gym path)": 900.0, "stock Lift OSC_POSE": 300.0})
+    out = tmp_path / "not" / "yet" / "b.json"
+    assert bench.main(["--tasks", "PandaGraspCube", "--json", str(out)]) == 0
+    assert json.loads(out.read_text()) == {"PandaGraspCube (gym path)": 900.0, "stock Lift OSC_POSE": 300.0}
+    assert [p.name for p in out.parent.iterdir()] == ["b.json"]  # no temporary file left beside it
+
+
+def test_bench_train_json_goes_into_a_folder_it_makes(monkeypatch, tmp_path):
+    monkeypatch.setattr(bench_train, "env_only_rate", lambda steps: (1000.0, 800.0))
+    out = tmp_path / "missing" / "rows.json"
+    assert bench_train.main(["--ppo-envs", "--sac-envs", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())
+    assert [r["row"] for r in rows] == ["env only, one GraspGymEnv, random actions"] and rows[0]["steps_per_s"] == 1000.0
+
+
+def test_bench_train_usage_names_the_module(capsys):
+    with pytest.raises(SystemExit):
+        bench_train.main(["--help"])
+    out = capsys.readouterr().out
+    assert out.startswith("usage: python -m rs_panda_grasp.bench_train")
+    assert "cProfile" in out and "SubprocVecEnv" in out
+
+
+def test_bench_run_refuses_zero_repeats_before_building_anything():
+    with pytest.raises(ValueError, match="repeats=0"):
+        bench.run(steps=300, tasks=["NotEvenATask"], repeats=0)
