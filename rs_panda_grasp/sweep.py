@@ -9,7 +9,8 @@ stage's seed set to k). The config is validated, and every seed's existing outpu
 it, before Ray starts: a bad config is one line and exit status 2, nothing written. Without
 ``--address`` a local Ray is started with the machine's cores and shut down at the end; with it
 the tasks go to that cluster (whose workers must see this checkout and ``--runs-dir`` at the same
-paths, e.g. a shared file system). Rerunning after an interruption skips finished seeds, and
+paths, e.g. a shared file system); a ``host:port`` or ``ray://host:port`` that does not take a TCP
+connection within a few seconds is refused before Ray starts (Ray itself would retry for minutes). Rerunning after an interruption skips finished seeds, and
 within a seed finished stages, and resumes unfinished stages from their latest checkpoints.
 
 At the end ``runs/<run>/aggregate.json`` and ``aggregate.md`` hold, per stage, the deterministic
@@ -32,6 +33,7 @@ import csv
 import json
 import math
 import os
+import socket
 import sys
 import time
 from pathlib import Path
@@ -69,6 +71,44 @@ def mean_interval(values: list[float]) -> tuple[float, float, float]:
 INTERRUPTED_EXIT = 130
 #: How long a stopped sweep waits for its running seeds to save their checkpoints (s).
 STOP_WAIT_SECONDS = 300
+#: How long an explicit ``--address`` may take to accept a TCP connection: Ray itself retries a dead one for minutes.
+PROBE_SECONDS = 5.0
+#: Ray Client's port when a ``ray://`` address names none.
+RAY_CLIENT_PORT = 10001
+MAX_PORT = 65535
+
+
+def address_problem(address: str, timeout: float = PROBE_SECONDS) -> str | None:
+    """Why nothing answers at a Ray ``--address`` (``host:port`` or ``ray://host[:port]``), or None.
+
+    A TCP connect within ``timeout`` seconds, so a mistyped or dead address is one line, not minutes of
+    Ray's GCS retries. ``auto``, ``local`` and other schemes are left to Ray: there is no fixed port to try.
+    """
+    rest = address.strip()
+    if rest.startswith("ray://"):
+        rest, default_port = rest[len("ray://"):].split("/")[0], RAY_CLIENT_PORT
+    elif "://" in rest or rest in ("auto", "local", ""):
+        return None
+    else:
+        default_port = None
+    host, colon, port_text = rest.rpartition(":")  # an IPv6 host comes in brackets: [::1]:6379
+    if not colon:
+        host, port_text = rest, ""
+    host = host.strip("[]")
+    if not host or (not port_text and default_port is None):
+        return f"--address {address!r}: expected host:port, ray://host:port, auto or local"
+    try:
+        port = int(port_text) if port_text else default_port
+    except ValueError:
+        return f"--address {address!r}: the port {port_text!r} is not a number"
+    if not 0 < port <= MAX_PORT:
+        return f"--address {address!r}: the port {port} is not in 1-{MAX_PORT}"
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            return None
+    except OSError as error:
+        reason = "timed out" if isinstance(error, TimeoutError) else (error.strerror or type(error).__name__)
+        return f"--address {address}: nothing answers at {host}:{port} ({reason}); start the cluster (ray start --head) or leave --address out"
 
 
 def failure_line(exc: BaseException) -> str:
@@ -198,7 +238,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("config", help="curriculum YAML")
     parser.add_argument("--seeds", type=int, nargs="+", required=True, help="training seeds, one Ray task each")
     parser.add_argument("--runs-dir", default="runs", type=output_folder, help="where runs/<run>/seed_<k>/ go (default: runs)")
-    parser.add_argument("--address", default=None, help="an existing Ray cluster (default: start a local Ray)")
+    parser.add_argument("--address", default=None, help="an existing Ray cluster: host:port, ray://host:port or auto "
+                        f"(default: start a local Ray); a host:port is tried first and refused if nothing answers in {PROBE_SECONDS:g} s")
     parser.add_argument("--cpus-per-trial", type=float, default=1.0, help="CPUs Ray reserves per seed (default 1)")
     parser.add_argument("--stages", nargs="+", default=None, metavar="NAME", help="only these stages")
     parser.add_argument("--no-aggregate", action="store_true", help="skip the aggregate tables and curves")
@@ -209,6 +250,10 @@ def main(argv: list[str] | None = None) -> int:
         return USAGE_EXIT
     if args.cpus_per_trial <= 0:
         print(f"--cpus-per-trial must be positive, got {args.cpus_per_trial}", file=sys.stderr)
+        return USAGE_EXIT
+    problem = address_problem(args.address) if args.address is not None else None
+    if problem:
+        print(problem, file=sys.stderr)
         return USAGE_EXIT
     try:  # everything is checked before Ray starts
         base = load_config(args.config)

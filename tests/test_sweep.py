@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import socket
+import time
 
 import pytest
 import yaml
 
-from rs_panda_grasp.sweep import main, mean_interval
+from rs_panda_grasp.sweep import address_problem, main, mean_interval
 
 TINY = {
     "run": "sweepy",
@@ -115,3 +117,45 @@ def test_more_cpus_per_seed_than_the_machine_has_is_refused(tmp_path, capsys):
     config.write_text(yaml.safe_dump(TINY))
     assert main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs"), "--cpus-per-trial", "999"]) == 2
     assert "--cpus-per-trial 999: this machine's Ray has" in capsys.readouterr().err
+
+
+def _free_port() -> int:
+    """A port nothing listens on (bound, then released)."""
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_a_dead_address_is_refused_in_seconds_before_ray_starts(tmp_path, capsys, monkeypatch):
+    """Ray would retry a dead GCS address for minutes; the sweep tries a TCP connect first and refuses in one line."""
+    import ray
+
+    monkeypatch.setattr(ray, "init", lambda *a, **k: pytest.fail("ray.init ran for a dead address"))
+    config = tmp_path / "sweepy.yaml"
+    config.write_text(yaml.safe_dump(TINY))
+    port = _free_port()
+    for address in (f"127.0.0.1:{port}", f"ray://127.0.0.1:{port}"):
+        t0 = time.monotonic()
+        assert main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs"), "--address", address]) == 2
+        assert time.monotonic() - t0 < 10
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and f"nothing answers at 127.0.0.1:{port}" in err and address in err
+    assert not (tmp_path / "runs").exists()
+
+
+def test_address_forms():
+    with socket.socket() as server:
+        server.bind(("127.0.0.1", 0))
+        server.listen()
+        port = server.getsockname()[1]
+        assert address_problem(f"127.0.0.1:{port}") is None and address_problem(f"ray://127.0.0.1:{port}") is None
+    assert address_problem("auto") is None and address_problem("local") is None  # Ray finds these itself
+    assert "expected host:port" in address_problem("localhost")
+    assert "is not a number" in address_problem("127.0.0.1:six")
+    assert "not in 1-65535" in address_problem("127.0.0.1:70000")
+    assert "nothing answers at 127.0.0.1:10001" in address_problem("ray://127.0.0.1") or _port_in_use(10001)
+
+
+def _port_in_use(port: int) -> bool:
+    with socket.socket() as probe:
+        return probe.connect_ex(("127.0.0.1", port)) == 0
