@@ -1,5 +1,7 @@
 """Every task of the family: builds, steps, renders; object sizes as compiled; scenes behave physically."""
 
+import os
+
 import gymnasium as gym
 import mujoco
 import numpy as np
@@ -208,3 +210,45 @@ def test_docs_list_every_task_with_its_picture():
     readme = (docs.parent / "README.md").read_text()
     listed = {line.split("`")[1] for line in readme.splitlines() if line.startswith("| `PandaGrasp")}
     assert listed >= set(TASKS), f"README's task table lacks {sorted(set(TASKS) - listed)}"
+
+
+def _gallery_without_rendering(monkeypatch):
+    """The gallery module with ``render_task`` replaced by a 4x4 picture (and MUJOCO_GL restored afterwards)."""
+    from rs_panda_grasp.tasks import gallery
+
+    monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))
+    monkeypatch.setattr(gallery, "render_task", lambda name: np.zeros((4, 4, 3), dtype=np.uint8))
+    return gallery
+
+
+@pytest.mark.parametrize("layout, wrong", [
+    ({}, "no such folder"),
+    ({"notes.md": "x"}, "no tasks.md there"),
+    ({"tasks.md": "# Tasks\n\nno markers\n"}, "lacks the <!-- tasks:begin -->"),
+    ({"tasks.md": "<!-- tasks:end -->\n<!-- tasks:begin -->\n"}, "lacks the <!-- tasks:begin -->"),
+    ({"tasks.md": "<!-- tasks:begin -->\n<!-- tasks:end -->\n", "img": "a file"}, "is a file, not a folder"),
+])
+def test_gallery_refuses_a_wrong_docs_folder_before_rendering(tmp_path, monkeypatch, capsys, layout, wrong):
+    gallery = _gallery_without_rendering(monkeypatch)
+    monkeypatch.setattr(gallery, "render_task", lambda name: pytest.fail("rendered before checking --docs"))
+    docs = tmp_path / "docs"
+    if layout:
+        docs.mkdir()
+        for name, text in layout.items():
+            (docs / name).write_text(text)
+    assert gallery.main(["--docs", str(docs)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and wrong in err
+    assert not (docs / "img").is_dir()
+
+
+def test_gallery_rewrites_only_the_marked_table(tmp_path, monkeypatch):
+    gallery = _gallery_without_rendering(monkeypatch)
+    docs = tmp_path / "docs"
+    docs.mkdir()
+    (docs / "tasks.md").write_text("before\n<!-- tasks:begin -->\nold table\n<!-- tasks:end -->\nafter\n")
+    assert gallery.main(["--docs", str(docs)]) == 0
+    text = (docs / "tasks.md").read_text()
+    assert text.startswith("before\n<!-- tasks:begin -->\n") and text.endswith("<!-- tasks:end -->\nafter\n")
+    assert gallery.task_table(TASKS) in text and "old table" not in text
+    assert sorted(p.name for p in (docs / "img").iterdir()) == sorted(f"{name}.png" for name in TASKS)

@@ -5,6 +5,8 @@
 Each picture is the scene at reset (320x240 PNG under ``docs/img/``), seen from robosuite's
 ``frontview`` camera moved closer to the table, so the object and the hand fill the frame.
 Only the text between the ``tasks:begin`` and ``tasks:end`` markers of ``tasks.md`` is rewritten.
+The docs folder, ``tasks.md`` and its markers are checked before anything is rendered (30 s of
+pictures): a wrong ``--docs`` is one line and exit status 2, nothing written.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import sys
 import numpy as np
 
 BEGIN, END = "<!-- tasks:begin -->", "<!-- tasks:end -->"
+USAGE_EXIT = 2
 #: Camera placement for the pictures: in front of the table, to the right of the robot.
 CAMERA_POS = np.array([1.0, -0.55, 1.35])
 CAMERA_TARGET = np.array([-0.2, -0.05, 0.92])
@@ -59,6 +62,29 @@ def task_table(tasks: dict) -> str:
     return "\n".join(rows)
 
 
+def docs_problem(docs: pathlib.Path) -> str | None:
+    """Why the gallery could not finish in ``docs`` (no folder, no ``tasks.md``, no markers, not writable), or None:
+    asked before rendering, so a wrong folder costs nothing and leaves no pictures behind."""
+    md, img = docs / "tasks.md", docs / "img"
+    if not docs.is_dir():
+        return f"--docs {docs}: {'not a folder' if docs.exists() else 'no such folder'} (give the folder holding tasks.md)"
+    if not md.is_file():
+        return f"--docs {docs}: no tasks.md there (the task table is rewritten in it)"
+    try:
+        text = md.read_text()
+    except (OSError, UnicodeDecodeError) as error:
+        return f"{md}: cannot be read ({error})"
+    begin, end = text.find(BEGIN), text.find(END)
+    if begin < 0 or end < begin:
+        return f"{md} lacks the {BEGIN} ... {END} markers (in that order) around the task table"
+    if img.exists() and not img.is_dir():
+        return f"{img} is a file, not a folder (the pictures go there)"
+    for path in (md, img if img.exists() else docs):
+        if not os.access(path, os.W_OK):
+            return f"{path} is not writable"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")
     import imageio.v2 as imageio
@@ -68,17 +94,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.tasks.gallery", description=__doc__.split("\n")[0])
 
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
-    parser.add_argument("--docs", default="docs", help="docs folder holding tasks.md and img/")
+    parser.add_argument("--docs", default="docs", help="docs folder holding tasks.md and img/ (default: docs)")
     args = parser.parse_args(argv)
     docs = pathlib.Path(args.docs)
-    (docs / "img").mkdir(parents=True, exist_ok=True)
+    problem = docs_problem(docs)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return USAGE_EXIT
+    (docs / "img").mkdir(exist_ok=True)
     for name in TASKS:
         imageio.imwrite(docs / "img" / f"{name}.png", render_task(name))
         print(f"wrote {docs / 'img' / f'{name}.png'}")
     md = docs / "tasks.md"
     text = md.read_text()
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"{md} lacks the {BEGIN} ... {END} markers")
     block = f"{BEGIN}\n{task_table(TASKS)}\n{END}"
     md.write_text(re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: block, text, flags=re.S))
     print(f"updated {md}")
