@@ -8,6 +8,9 @@ environment it trained in (``environment.json``), a resumed stage says when it g
 and ``evaluate --json`` records the environment beside its numbers.
 
     python -m rs_panda_grasp.provenance [STAGE_DIR ...]   # this environment, and how it differs from each stage's
+
+A damaged ``environment.json`` is one line naming the file and what is wrong (exit status 2), as is a run
+folder given where a stage folder belongs (the line lists its stages).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ ENVIRONMENT_FILE = "environment.json"
 # What two environments must share to compute the same numbers (the platform string and core count
 # are kept as information only: a kernel update or another core count changes nothing we measured).
 COMPARED = ("python", "cpu", "simd", "packages", "code")
+USAGE_EXIT = 2
 
 
 def _cpuinfo() -> dict[str, str]:
@@ -136,13 +140,53 @@ def differences(recorded: dict[str, Any], current: dict[str, Any]) -> list[str]:
     return found
 
 
+class EnvironmentFileError(ValueError):
+    """A damaged ``environment.json``: the message names the file and what is wrong, in one line."""
+
+
+def read_sessions(path: Path) -> list[dict[str, Any]]:
+    """The sessions of an ``environment.json``, checked: a hand-edited or truncated record is one line
+    naming the file, not a JSON, type or key error from deep inside a comparison."""
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError) as error:
+        raise EnvironmentFileError(f"{path}: cannot be read ({error})") from None
+    except json.JSONDecodeError as error:
+        raise EnvironmentFileError(f"{path}: not JSON ({error})") from None
+    sessions = record.get("sessions") if isinstance(record, dict) else None
+    if not isinstance(sessions, list) or not sessions:
+        found = f"a JSON {type(record).__name__}" if not isinstance(record, dict) else f"keys {sorted(record) or 'none'}"
+        raise EnvironmentFileError(f"{path}: expected an object with a non-empty 'sessions' list, found {found}")
+    for i, session in enumerate(sessions):
+        if not isinstance(session, dict):
+            raise EnvironmentFileError(f"{path}: sessions[{i}] is a JSON {type(session).__name__}, not an object")
+        missing = [key for key in COMPARED if key not in session]
+        if missing:
+            raise EnvironmentFileError(f"{path}: sessions[{i}] lacks {', '.join(missing)}")
+    return sessions
+
+
+def stage_folder_problem(folder: Path) -> str | None:
+    """Why ``folder`` holds no ``environment.json`` to compare (no folder, a run folder, an older stage), or None."""
+    if not folder.is_dir():
+        return "a file, not a stage folder" if folder.exists() else "no such stage folder"
+    if (folder / ENVIRONMENT_FILE).is_file():
+        return None
+    if not (folder / "stage.yaml").is_file():
+        found = [p.parent for p in [*folder.glob("*/stage.yaml"), *folder.glob("seed_*/*/stage.yaml")]]
+        stages = sorted(found, key=lambda p: (len(p.parts), p))  # its own stages, then its seeds'
+        if stages:
+            return "a run folder, not a stage; give one of its stages: " + ", ".join(map(str, stages))
+    return f"no {ENVIRONMENT_FILE} (trained before stages recorded their environment)"
+
+
 def record_environment(stage_dir: Path, from_step: int) -> list[str]:
     """Append this environment to the stage's ``environment.json``; return how it differs from the first.
 
     One entry each time the stage trains: at its start (``from_step`` 0) and at each resume.
     """
     path = stage_dir / ENVIRONMENT_FILE
-    sessions = json.loads(path.read_text())["sessions"] if path.is_file() else []
+    sessions = read_sessions(path) if path.is_file() else []
     current = software_environment()
     sessions.append({"started": time.strftime("%Y-%m-%dT%H:%M:%S"), "from_step": int(from_step), **current})
     atomic_write_json(path, {"sessions": sessions}, make_parents=True)  # train_until_final may be called on a new folder
@@ -151,25 +195,24 @@ def record_environment(stage_dir: Path, from_step: int) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.provenance", description=__doc__.splitlines()[0])
-    parser.add_argument("stages", nargs="*", type=Path, help="stage folders whose environment.json to compare with this one")
+    parser.add_argument("stages", nargs="*", type=Path, help="stage folders (runs/<run>/<stage>) whose environment.json to compare with this one")
     args = parser.parse_args(argv)
     current = software_environment()
     print(json.dumps(current, indent=2))
     status = 0
     for stage in args.stages:
-        path = stage / ENVIRONMENT_FILE
-        problem = None
-        if not stage.is_dir():
-            problem = "a file, not a stage folder" if stage.exists() else "no such stage folder"
-        elif not path.is_file():
-            problem = f"no {ENVIRONMENT_FILE} (trained before stages recorded their environment)"
-        if problem:
+        problem = stage_folder_problem(stage)
+        if problem is None:
+            try:
+                found = differences(read_sessions(stage / ENVIRONMENT_FILE)[0], current)
+            except EnvironmentFileError as error:
+                print(error, file=sys.stderr)
+                status = USAGE_EXIT
+                continue
+            print(f"{stage}: " + ("the environment it began training in" if not found else "trained in another environment: " + "; ".join(found)))
+        else:
             print(f"{stage}: {problem}", file=sys.stderr)
-            status = 2
-            continue
-        first = json.loads(path.read_text())["sessions"][0]
-        found = differences(first, current)
-        print(f"{stage}: " + ("the environment it began training in" if not found else "trained in another environment: " + "; ".join(found)))
+            status = USAGE_EXIT
     return status
 
 

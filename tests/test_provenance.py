@@ -126,3 +126,35 @@ def test_a_stage_resumed_in_another_environment_says_what_changed(tmp_path, caps
     assert "resuming from checkpoints/step_100 (100 of 200 steps)" in out
     assert f"note: another software environment than the stage began in (torch 0.0.1 -> {metadata.version('torch')})" in out
     assert [s["from_step"] for s in json.loads((stage / "environment.json").read_text())["sessions"]] == [0, 100]
+
+
+@pytest.mark.parametrize("text, wrong", [
+    ("{bad", "not JSON"),
+    ("[1, 2]", "expected an object with a non-empty 'sessions' list, found a JSON list"),
+    ('{"runs": []}', "found keys ['runs']"),
+    ('{"sessions": []}', "non-empty 'sessions' list"),
+    ('{"sessions": [3]}', "sessions[0] is a JSON int, not an object"),
+    ('{"sessions": [{"python": "3.11"}]}', "sessions[0] lacks cpu, simd, packages, code"),
+])
+def test_a_damaged_environment_json_is_one_line_naming_the_file(tmp_path, capsys, text, wrong):
+    stage = tmp_path / "stage"
+    stage.mkdir()
+    (stage / "environment.json").write_text(text)
+    assert provenance.main([str(stage)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"{stage / 'environment.json'}: ") and wrong in err
+    with pytest.raises(provenance.EnvironmentFileError, match="environment.json"):  # and a resume says the same, not a KeyError
+        record_environment(stage, 100)
+    assert (stage / "environment.json").read_text() == text  # the damaged record is left as it was
+
+
+def test_a_run_folder_is_told_apart_from_a_stage_and_its_stages_listed(tmp_path, capsys):
+    run = tmp_path / "run"
+    for stage in ("base", "tuned", "seed_1/base"):
+        (run / stage).mkdir(parents=True)
+        (run / stage / "stage.yaml").write_text("env: PandaGraspCube\n")
+    assert provenance.main([str(run)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"{run}: a run folder, not a stage; give one of its stages: {run / 'base'}, {run / 'tuned'}, {run / 'seed_1/base'}"
+    assert provenance.main([str(run / "base")]) == 2  # a stage of before the records: still said so
+    assert "no environment.json (trained before" in capsys.readouterr().err
