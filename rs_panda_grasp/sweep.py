@@ -256,10 +256,11 @@ def main(argv: list[str] | None = None) -> int:
         print(problem, file=sys.stderr)
         return USAGE_EXIT
     try:  # everything is checked before Ray starts
-        base = load_config(args.config)
+        here = args.address is None  # a cluster's workers check their own torch device when they load the config
+        base = load_config(args.config, check_device=here)
         names = [s.name for s in select_stages(base, None, args.stages).stages]
         for seed in args.seeds:
-            check_run_folder(load_config(args.config, check_envs=False), seed, args.stages, args.runs_dir)
+            check_run_folder(load_config(args.config, check_envs=False, check_device=here), seed, args.stages, args.runs_dir)
     except ConfigError as exc:
         print(exc, file=sys.stderr)
         return USAGE_EXIT

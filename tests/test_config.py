@@ -294,3 +294,44 @@ def test_every_stage_key_has_a_doc_and_a_default_that_passes_its_check():
         for key, value in default.items():
             if value is not None or key != "timesteps":  # timesteps: required, no default
                 assert checks[key](value) is None, f"{section.__name__}.{key} = {value!r}"
+
+
+@pytest.fixture
+def cuda_devices(monkeypatch):
+    """Set how many CUDA devices torch reports (0: torch.cuda.is_available() is False), whatever the machine has."""
+    import torch
+
+    def fake(count: int) -> None:
+        monkeypatch.setattr(torch.cuda, "is_available", lambda: count > 0)
+        monkeypatch.setattr(torch.cuda, "device_count", lambda: count)
+
+    return fake
+
+
+def test_a_cuda_device_this_machine_lacks_is_refused_at_config_check(tmp_path, cuda_devices):
+    """SB3 would quietly train on the CPU while stage.yaml says cuda."""
+    cuda_devices(0)
+    with pytest.raises(ConfigError, match=re.escape("stages[1].device: 'cuda' is not available here "
+                                                    "(torch.cuda.is_available() is False); use cpu or auto")):
+        load_config(write(tmp_path, with_stage(device="cuda")))
+    inherited = {**GOOD, "defaults": {**GOOD["defaults"], "device": "cuda:0"}}
+    with pytest.raises(ConfigError, match=re.escape("defaults.device: 'cuda:0' is not available here")):
+        load_config(write(tmp_path, inherited))
+    assert [s.settings.device for s in load_config(write(tmp_path, with_stage(device="auto"))).stages] == ["cpu", "auto"]
+    # where another machine trains (a sweep on a cluster), the check is left to it
+    assert load_config(write(tmp_path, with_stage(device="cuda")), check_device=False).stages[1].settings.device == "cuda"
+
+
+def test_a_cuda_index_past_the_machine_devices_is_refused(tmp_path, cuda_devices):
+    cuda_devices(2)
+    assert load_config(write(tmp_path, with_stage(device="cuda:1"))).stages[1].settings.device == "cuda:1"
+    with pytest.raises(ConfigError, match=re.escape("stages[1].device: 'cuda:2' is not available here "
+                                                    "(torch.cuda.device_count() is 2); use cuda:0 to cuda:1, cpu or auto")):
+        load_config(write(tmp_path, with_stage(device="cuda:2")))
+
+
+def test_curriculum_check_refuses_a_missing_cuda_device_with_exit_2(tmp_path, capsys, cuda_devices):
+    cuda_devices(0)
+    assert main([str(write(tmp_path, with_stage(device="cuda"))), "--check", "--runs-dir", str(tmp_path / "runs")]) == 2
+    assert "stages[1].device: 'cuda' is not available here" in capsys.readouterr().err
+    assert not (tmp_path / "runs").exists()

@@ -159,3 +159,28 @@ def test_address_forms():
 def _port_in_use(port: int) -> bool:
     with socket.socket() as probe:
         return probe.connect_ex(("127.0.0.1", port)) == 0
+
+
+def test_a_missing_cuda_device_is_refused_here_but_left_to_a_cluster_workers(tmp_path, capsys, monkeypatch):
+    import ray
+    import torch
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
+    config = tmp_path / "sweepy.yaml"
+    config.write_text(yaml.safe_dump({**TINY, "defaults": {**TINY["defaults"], "device": "cuda"}}))
+    assert main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs")]) == 2
+    assert "defaults.device: 'cuda' is not available here" in capsys.readouterr().err
+
+    class Reached(Exception):
+        pass
+
+    def init(*args, **kwargs):
+        raise Reached(kwargs.get("address"))
+
+    monkeypatch.setattr(ray, "init", init)
+    with socket.socket() as cluster:  # something answers at the address: the GPU cluster, as far as the sweep can tell
+        cluster.bind(("127.0.0.1", 0))
+        cluster.listen()
+        address = f"127.0.0.1:{cluster.getsockname()[1]}"
+        with pytest.raises(Reached, match=address):
+            main([str(config), "--seeds", "0", "--runs-dir", str(tmp_path / "runs"), "--address", address])

@@ -61,6 +61,25 @@ def torch_device(v: Any) -> str | None:
     return None if isinstance(v, str) and TORCH_DEVICE.fullmatch(v) else "a torch device: auto, cpu, cuda, cuda:N or mps"
 
 
+def device_problem(device: str) -> str | None:
+    """Why a valid device name cannot train on this machine, or None. SB3 quietly trains on the CPU when
+    CUDA is missing while stage.yaml still says cuda, so the config check refuses it; ``auto`` and ``cpu``
+    always pass (torch is imported only for the others)."""
+    if device in ("auto", "cpu"):
+        return None
+    import torch
+
+    if device == "mps":
+        available = torch.backends.mps.is_available()
+        return None if available else "'mps' is not available here (torch.backends.mps.is_available() is False); use cpu or auto"
+    if not torch.cuda.is_available():
+        return f"{device!r} is not available here (torch.cuda.is_available() is False); use cpu or auto"
+    index, count = int(device.partition(":")[2] or 0), torch.cuda.device_count()
+    if index >= count:
+        return f"{device!r} is not available here (torch.cuda.device_count() is {count}); use cuda:0 to cuda:{count - 1}, cpu or auto"
+    return None
+
+
 def choice(options: tuple[str, ...]) -> Check:
     return lambda v: None if v in options else f"one of {', '.join(options)}"
 

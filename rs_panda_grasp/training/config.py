@@ -196,12 +196,13 @@ def _resolve(defaults: Mapping[str, Any], stage_raw: Mapping[str, Any], where: s
     return cfg
 
 
-def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints: bool = True) -> Curriculum:
+def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints: bool = True, check_device: bool = True) -> Curriculum:
     """Read and validate a curriculum file; raise :class:`ConfigError` on the first problem.
 
     ``check_envs`` builds each distinct (env, env_options) once so that a bad option fails here
     rather than after hours of earlier stages; ``check_checkpoints`` requires every ``start_from``
-    path to hold a loadable checkpoint now.
+    path to hold a loadable checkpoint now; ``check_device`` that each stage's torch device exists here
+    (False where another machine trains: a sweep on a cluster).
     """
     path = Path(path)
 
@@ -275,6 +276,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             fail(f"{where}.timesteps", "missing")
         if check_envs:
             check_task(f"{where}.", cfg["env"], cfg["env_options"], stage_raw)
+        if check_device and (problem := C.device_problem(cfg["device"])):
+            fail("defaults.device" if "device" not in stage_raw else f"{where}.device", problem)
         if cfg["selection"] != SELECTION_DEFAULTS and cfg["select"] != "best":
             fail(f"{where}.selection", f"used only with select: best (this stage selects {cfg['select']!r})")
         if cfg["select"] == "best" and not cfg["selection"].get("episodes") and cfg["eval_episodes"] < 1:

@@ -210,7 +210,7 @@ class StageSection:
     # Measured (bench_train, PPO steps per CPU-second of the training process, this 2-core machine):
     # 8 envs 2,135, 12 envs 2,311, 16 envs 2,394-2,494; SubprocVecEnv loses here (FACTS.md).
     n_envs: int = option(16, C.integer(1), "parallel training envs")
-    device: str = option("cpu", C.torch_device, "torch device")
+    device: str = option("cpu", C.torch_device, "torch device: cpu | auto (CUDA when there is one) | cuda[:N] | mps; one this machine lacks is refused")
     torch_threads: int = option(1, C.integer(1), "torch threads")
     checkpoint_every: int = option(250_000, C.integer(1), "timesteps between checkpoints")
     log_every: int = option(PAPER_ROLLOUT_STEPS, C.integer(1), "timesteps between learning-curve rows")
