@@ -3,7 +3,7 @@
 #
 #   python -m rs_panda_grasp.curriculum configs/sac_base_sbx.yaml  (output: runs/sac_base_sbx/base/)
 #
-# bench_train on this 2-core machine: ~1.5x SB3 SAC's training steps/s at this update ratio (one
+# bench_train on this 2-core machine: 1.6x (median of three runs) to 2.9x SB3 SAC's training steps/s at this ratio (one
 # 512-sample update of actor and twin 128-128 critics per env step). Checkpoints resume, evaluate
 # and export as SB3 ones do (rs_panda_grasp/training/sac_sbx.py).
 run: sac_base_sbx

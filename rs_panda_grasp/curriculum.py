@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import signal
 import sys
 import time
 from pathlib import Path
@@ -334,6 +335,10 @@ def main(argv: list[str] | None = None) -> int:
     from rs_panda_grasp.training.dagger_checkpoint import DaggerRoundError
     from rs_panda_grasp.training.divergence import TrainingDiverged
 
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        # a script's background job (`cmd &`) starts with SIGINT ignored; training's own handler overrides that, so
+        # override it from the start: `kill -INT` then stops pretraining and evaluation as it stops training
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     quiet_forkserver()  # now, not when the first worker pool starts mid-run: a Ctrl-C in its start-up would be lost
     try:
         run_curriculum(cur, args.runs_dir, progress=not args.no_progress)

@@ -34,7 +34,7 @@ from rs_panda_grasp.report_figures import (
     plot_curves,
     plot_traces,
 )
-from rs_panda_grasp.report_algorithms import ppo_against_sac
+from rs_panda_grasp.report_algorithms import pair_ppo_sac, ppo_against_sac
 from rs_panda_grasp.report_one_shot import Scene, one_shot_section
 from rs_panda_grasp.report_cells import REPORT_SEED, forget_evaluations
 from rs_panda_grasp.report_cells import evaluate_cell as _eval
@@ -259,17 +259,29 @@ def _curves(c: _Context) -> None:
     run, run_dir, root, fig_dir, lines, missing = c.run, c.run_dir, c.root, c.fig_dir, c.lines, c.missing
     lines += ["## Learning curves (Figs. 5-6, 10-15)", ""]
     curves = chained_curves(run)
-    sac = sibling(root, "sac", run_dir)
-    if sac:
-        curves.update(chained_curves(sac))
+    other = _other_algorithm(c)
+    if other:
+        curves.update(chained_curves(other))
     else:
-        missing.append(f"SAC run (*sac*) under {root} for the PPO/SAC overlay")
+        mine = run.stages[0].algo.upper() if run.stages else "PPO"
+        missing.append(f"a {'SAC' if mine == 'PPO' else 'PPO'} run from scratch on this run's task under {root} for the PPO/SAC overlay")
     if plot_curves(curves, fig_dir / "curves_steps.png", "steps"):
         plot_curves(curves, fig_dir / "curves_wall.png", "wall")
         lines += ["![against steps](report/curves_steps.png)", "", "![against wall-clock](report/curves_wall.png)", ""]
     else:
         missing.append("learning curves (progress.csv)")
         lines += ["missing: no progress.csv found", ""]
+
+
+def _other_algorithm(c: _Context) -> Run | None:
+    """The run whose curves the overlay adds: the other algorithm of the PPO/SAC pair (by task, whatever the names),
+    else a sibling named *sac* for a PPO run, as before pairs were by task."""
+    own = c.run_dir.resolve()
+    mine = c.run.stages[0].algo if c.run.stages else "ppo"
+    paired = [s for s in pair_ppo_sac(c.root, c.run_dir)[:2] if s is not None and s.algo != mine and s.path.parent.resolve() != own]
+    if paired:
+        return load_run(paired[0].path.parent)
+    return sibling(c.root, "sac", c.run_dir) if mine == "ppo" else None
 
 
 def _ppo_sac(c: _Context) -> None:

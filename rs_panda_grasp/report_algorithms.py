@@ -39,10 +39,12 @@ def _task(stage: Stage) -> str:
 
 
 def _from_scratch(path: pathlib.Path) -> Stage | None:
-    """The run's first stage, when it trained from scratch."""
+    """The run's first stage, when it trained from scratch: no warm start and no DAgger clone (whose steps and
+    seconds the curve would not count)."""
     run = load_run(path)
     stage = run.stages[0] if run.stages else None
-    return stage if stage is not None and not stage.config.get("start_from") else None
+    cloned = stage is not None and int((stage.config.get("pretrain") or {}).get("rounds", 0) or 0) > 0
+    return stage if stage is not None and not stage.config.get("start_from") and not cloned else None
 
 
 def pair_ppo_sac(root: pathlib.Path, run_dir: pathlib.Path) -> tuple[Stage | None, Stage | None, str]:
@@ -138,10 +140,10 @@ def ppo_against_sac(root: pathlib.Path, run_dir: pathlib.Path, fig_dir: pathlib.
         options, _ = split_options(stage.config.get("env_options") or {})  # evaluation never warm-starts
         nominal = evaluate_cell(stage, stage.env, on_distribution(options, {}), 1, workers)
         noisy = evaluate_cell(stage, stage.env, on_distribution(options, {"joint_noise": 0.02}), episodes, workers)
-        end = curve[-1] if curve else None
+        end = stage.trained() or ((curve[-1]["timesteps"], curve[-1]["wall_seconds"]) if curve else None)
         first = first_reaching(curve)
         reached = f"{first['timesteps']:,.0f}, {first['wall_seconds']:,.0f} s" if first else "never"
-        trained = f"{end['timesteps']:,.0f} | {end['wall_seconds']:,.0f} s | {end['timesteps'] / max(end['wall_seconds'], 1e-9):,.0f}" if end else "- | - | -"
+        trained = f"{end[0]:,.0f} | {end[1]:,.0f} s | {end[0] / max(end[1], 1e-9):,.0f}" if end else "- | - | -"
         lines.append(f"| `{label}` | {training_starts(stage)} | {trained} | {reached} | {final_steps(stage)} | {percent(nominal)} | {percent(noisy)} |")
     lines += ["", "Paper: SAC reaches the task in fewer steps, PPO in less wall-clock. Wall-clock is as logged while training, "
               "on whatever else shared the machine then (runs/README.md).", ""]

@@ -71,10 +71,13 @@ def chained_curves(run: Any) -> dict[str, list[dict[str, float]]]:
         # a stage still training (no DONE) is drawn as far as it got, and labelled so
         unfinished = "" if stage.final else ", unfinished"
         out[f"{run.name}/{stage.name} ({stage.algo}{unfinished})"] = rows
-        if rows and cs:
-            steps_offset += max(r[cs] for r in rows)
-        if rows and cw:
-            wall_offset += max(r[cw] for r in rows)
+        trained = stage.trained()  # the next stage starts where this one ended, not at its last logged row
+        if trained is not None:
+            steps_offset += trained[0]
+            wall_offset += trained[1] if trained[1] == trained[1] else (max(r[cw] for r in rows) if rows and cw else 0.0)
+        else:
+            steps_offset += max(r[cs] for r in rows) if rows and cs else 0.0
+            wall_offset += max(r[cw] for r in rows) if rows and cw else 0.0
     return out
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import pathlib
 from dataclasses import dataclass, field
 from typing import Any
@@ -35,6 +36,17 @@ class Stage:
     @property
     def algo(self) -> str:
         return str(self.config.get("algo", "ppo")).lower()
+
+    def trained(self) -> tuple[float, float] | None:
+        """(env steps, wall seconds) the stage trained in all, from its last weights' ``checkpoint.json``; None when
+        no such record exists (then the last ``progress.csv`` row is all there is, short of the end by up to a row)."""
+        last = self.path / "last" / "checkpoint.json"
+        if not last.is_file() and self.config.get("select", "last") == "last" and self.final is not None:
+            last = self.final / "checkpoint.json"  # select: last keeps the last weights in final/
+        if not last.is_file():
+            return None
+        record = json.loads(last.read_text())
+        return float(record["num_timesteps"]), float(record.get("wall_seconds", float("nan")))
 
     def curve(self) -> list[dict[str, float]]:
         path = self.path / "progress.csv"

@@ -947,3 +947,26 @@ def test_check_notes_a_fine_tune_that_drops_its_starts_randomisation(tmp_path, c
     assert notes == ["note: stage 'tuned' starts episodes otherwise than 'base', which it starts from: object_xy_range None "
                      "(its start [0.08, 0.08]). Options come from defaults and the stage itself, not from start_from"]
     assert out[-1].endswith(": ok, 3 stages -> " + str(tmp_path / "runs" / "drop"))  # adding randomisation is no note
+
+
+def test_a_background_job_s_ignored_sigint_still_stops_pretraining(tmp_path):
+    """`cmd &` in a script starts the run with SIGINT ignored. Training's handler overrode that, pretraining did
+    not, so `kill -INT` stopped one phase and not the other; the run now hears it from the start."""
+    config = {"run": "bg", "defaults": {**TINY["defaults"], "env_options": {"horizon": 60}},
+              "stages": [{"name": "base", "timesteps": 200, "policy": {"squash": "env"},
+                          "pretrain": {"rounds": 8, "episodes_per_round": 8, "epochs": 1}}]}
+    path = write_config(tmp_path, config)
+    cmd = [sys.executable, "-m", "rs_panda_grasp.curriculum", str(path), "--runs-dir", str(tmp_path / "runs"), "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    lines = []
+    try:
+        for line in proc.stdout:
+            lines.append(line)
+            if line.startswith("  pretrain round 0:"):
+                break
+        proc.send_signal(signal.SIGINT)
+        out = "".join(lines) + proc.communicate(timeout=600)[0]
+    finally:
+        proc.kill()
+    assert proc.returncode == 130 and "interrupted; rerun the same command" in out, out

@@ -107,3 +107,43 @@ def test_the_table_says_from_which_step_the_handed_on_weights_are(runs):
     (stage_dir / "final" / "checkpoint.json").write_text(json.dumps({"num_timesteps": 1_000_000, "wall_seconds": 1.0}))
     (stage_dir / "DONE").write_text("x")
     assert final_steps(load_run(runs / "sac_base_sbx").stages[0]) == "1,000,000"
+
+
+def test_a_cloned_stage_is_not_from_scratch_and_the_table_counts_the_stage_to_its_end(runs):
+    """DAgger's steps and seconds are not on the curve, so a cloned SAC stage is no "from scratch" side; the
+    steps and wall-clock columns are the last weights' (last/checkpoint.json), not the last logged row."""
+    cloned = {"env": "PandaGraspCube", "env_options": {"horizon": 600}, "algo": "sac", "timesteps": 40, "pretrain": {"rounds": 2}}
+    _stage(runs, "aaa_cloned_sac", cloned, [[10, 100.0, 4, 0, 1.0, 4, 1.0]])
+    ppo, sac, _ = pair_ppo_sac(runs, runs / "aaa_cloned_sac")
+    assert sac.path.parent.name == "sac_base_sbx"
+    last = runs / "sac_base_sbx" / "base" / "last"
+    last.mkdir()
+    (last / "checkpoint.json").write_text(json.dumps({"num_timesteps": 48, "wall_seconds": 480.0}))
+    lines, missing = [], []
+    ppo_against_sac(runs, runs / "recommended", runs, 1, 1, lines, missing)
+    row = next(line for line in lines if line.startswith("| `sac_base_sbx/base"))
+    assert "| 48 | 480 s | 0 |" in row  # 48 steps in 480 s, not the last row's 40 in 400 s
+
+
+def test_the_curves_overlay_the_other_algorithm_of_the_pair_whatever_the_names(runs, monkeypatch):
+    """Reported from the SAC run, the overlay is its PPO pair's (the pairing is by task); before, it looked for a
+    folder named *sac*, found none but itself, and said the SAC run was missing."""
+    import rs_panda_grasp.report as report
+    from rs_panda_grasp.report import _Context, _curves
+
+    drawn: list[list[str]] = []
+    monkeypatch.setattr(report, "plot_curves", lambda curves, *_: drawn.append(sorted(curves)) or True)
+
+    def overlay(run_name: str) -> tuple[list[str], list[str]]:
+        run_dir = runs / run_name
+        context = _Context(load_run(run_dir), run_dir, runs, runs / "fig", {}, None, {}, 1, 1, "", [], [])
+        (runs / "fig").mkdir(exist_ok=True)
+        _curves(context)
+        return context.lines, context.missing
+
+    lines, missing = overlay("sac_base_sbx")
+    assert not missing and "![against steps](report/curves_steps.png)" in lines
+    assert drawn[0] == ["practical/base (ppo, unfinished)", "sac_base_sbx/base (sac, unfinished)"]
+    (runs / "practical" / "base" / "stage.yaml").unlink()  # no PPO run on its task: the overlay is missing, and says which
+    lines, missing = overlay("sac_base_sbx")
+    assert missing == [f"a PPO run from scratch on this run's task under {runs} for the PPO/SAC overlay"]

@@ -66,3 +66,22 @@ def test_the_report_finds_each_stage_role_whichever_obstacle_scene_the_last_stag
     assert run_with("PandaGraspAnyObjectObstacles") == every_role
     # a last stage on an open table is a second smoothing stage, not an obstacle one
     assert "obstacles" not in run_with("PandaGraspAnyObject")
+
+
+def test_the_next_stage_starts_where_the_last_weights_ended_not_at_the_last_logged_row(tmp_path):
+    """progress.csv logs every log_every steps, so its last row falls short of the stage's end (a 6,000-step stage
+    logged to 4,800): the offset is the last weights' num_timesteps and wall_seconds (last/, or final/ for select: last)."""
+    import json
+
+    run = tmp_path / "recommended"
+    _stage(run, "base", 0, [(2400, 10.0, 1.0, 0.0), (4800, 20.0, 2.0, 0.5)], done=True)
+    (run / "base" / "last").mkdir()
+    (run / "base" / "last" / "checkpoint.json").write_text(json.dumps({"num_timesteps": 6000, "wall_seconds": 24.5}))
+    _stage(run, "tuned", 1, [(2400, 5.0, 3.0, 1.0)], done=True)
+    (run / "tuned" / "final" / "checkpoint.json").write_text(json.dumps({"num_timesteps": 3000, "wall_seconds": 6.0}))
+    _stage(run, "third", 2, [(100, 1.0, 3.0, 1.0)], done=True)
+    curves = chained_curves(load_run(run))
+    (second,) = curves["recommended/tuned (ppo)"]
+    assert second["_offset_steps"] == 6000 and second["_offset_wall"] == 24.5
+    (third,) = curves["recommended/third (ppo)"]
+    assert third["_offset_steps"] == 9000 and third["_offset_wall"] == 30.5  # tuned: select last, final/ is its last weights

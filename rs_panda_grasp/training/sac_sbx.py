@@ -9,7 +9,7 @@ A SAC stage picks its implementation with ``sac.backend``::
 Install it with ``pip install -e '.[sbx]'`` (``./setup.sh`` does). Why: at ``configs/sac_base.yaml``'s
 update ratio (one 512-sample update of the actor and twin 128-128 critics per env step) an update
 is compute-bound on this 2-core machine, and SBX's jitted update (4 gradient steps per call, fused
-by XLA) trains ~1.5x as many steps per second as SB3's (``python -m rs_panda_grasp.bench_train``;
+by XLA) trains 1.6x (median of three runs) to 2.9x as many steps per second as SB3's (``python -m rs_panda_grasp.bench_train``;
 numbers in the README). Everything else is the same algorithm with the same hyperparameters
 (``target_update_interval`` must stay 1: SBX updates the target networks at every gradient step).
 

@@ -103,7 +103,7 @@ class SACSection:
     target_entropy: Any = option(-8.0, C.auto_or_number, "target entropy (auto: -dim(A))")
     target_update_interval: int = option(1, C.integer(1), "updates between target updates")
     backend: str = option("sb3", C.choice(("sb3", "sbx")), "sb3: stable-baselines3's SAC (torch); sbx: SBX's SAC (JAX, "
-                          "~1.5x the training rate here; the sbx extra; see training/sac_sbx.py)")
+                          "1.6-2.9x SB3's training rate here, docs/speed.md; the sbx extra; see training/sac_sbx.py)")
 
 
 @dataclass(frozen=True)
