@@ -124,6 +124,9 @@ class GraspGymEnv(gym.Env):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if render_mode is not None:
             options.setdefault("has_offscreen_renderer", True)
+        if options.get("use_camera_obs"):  # the images would be rendered every step and never returned
+            raise ValueError("use_camera_obs: this front end returns the 46-dim state only; for camera images use "
+                             "robosuite.make(task, use_camera_obs=True, ...) or render_mode='rgb_array'")
         options.setdefault("robots", "Panda")
         self.observation_errors = Perturbations.parse_observation_errors(options.get(OBSERVATION_ERRORS_OPTION))
         self._episode_errors: ObservationErrors | None = None  # drawn from the first seeded reset on

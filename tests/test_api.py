@@ -153,3 +153,24 @@ def test_a_gym_reset_seed_gives_the_start_of_the_evaluation_episode_with_that_se
     assert np.abs(starts[0] - starts[1]).max() > 1e-3  # the seeds draw different starts
     env.close()
     task.close()
+
+
+def test_robosuite_users_find_what_replaces_the_options_the_task_fixes_and_a_closed_env_resets():
+    """A robosuite user's first tries: initialization_noise or controller_configs are refused saying what to set
+    instead; camera options on the state-only gymnasium id are refused, not silently dropped; close() then
+    reset() rebuilds the simulation (it was an AttributeError on None), to the same seeded start."""
+    import gymnasium
+    import robosuite
+
+    with pytest.raises(TypeError, match=r"'initialization_noise': fixed by the task; joint_noise"):
+        robosuite.make("PandaGraspCube", robots="Panda", initialization_noise={"magnitude": 0.1, "type": "gaussian"})
+    with pytest.raises(TypeError, match=r"'controller_configs': the paper's joint-velocity law is built in; set kv"):
+        robosuite.make("PandaGraspCube", robots="Panda", controller_configs={})
+    with pytest.raises(ValueError, match=r"use_camera_obs: this front end returns the 46-dim state only"):
+        gymnasium.make("rs_panda_grasp/PandaGraspCube-v0", use_camera_obs=True, has_offscreen_renderer=True)
+    env = gymnasium.make("rs_panda_grasp/PandaGraspCube-v0", joint_noise=0.02)
+    first, _ = env.reset(seed=5)
+    env.close()
+    again, _ = env.reset(seed=5)
+    assert np.array_equal(first, again) and env.step(env.action_space.sample())[0].shape == first.shape
+    env.close()

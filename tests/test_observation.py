@@ -4,6 +4,7 @@ import math
 
 import mujoco
 import numpy as np
+import pytest
 from robosuite.wrappers import GymWrapper
 
 from rs_panda_grasp import rewards as R
@@ -151,3 +152,26 @@ def test_compiled_state_and_reward_inputs_are_numpys_bit_for_bit(make_env):
         bad = env._qacc_view.copy()
         bad[-1] = np.inf
         assert not reward_inputs(s, bad, env._arm_qacc_view, q, low, high, band, flags)[3], "an infinite qacc must count as unstable"
+
+
+@pytest.mark.parametrize("lean_step", [True, False])
+def test_an_observables_sampling_rate_holds_as_in_any_robosuite_env(lean_step):
+    """robosuite's observables API: at control_freq / 5 an observable gives a new value every 5th step (before,
+    every step forced a fresh sample whatever the rate); the control-rate ones stay fresh at every step."""
+    import robosuite
+
+    env = robosuite.make("PandaGraspCube", robots="Panda", has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False,
+                         lean_step=lean_step)
+    try:
+        env.modify_observable("robot0_eef_pos", "sampling_rate", env.control_freq / 5)
+        env.reset()
+        slow, fresh = [], []
+        for _ in range(10):
+            obs, *_ = env.step(np.r_[np.full(7, 0.5), 0.0])
+            slow.append(obs["robot0_eef_pos"].copy())
+            fresh.append(np.array_equal(obs["robot0_joint_vel"], env.state_vector()[STATE_LAYOUT["joint_vel"]]))
+        changes = sum(not np.array_equal(a, b) for a, b in zip(slow, slow[1:]))
+        assert changes == 2  # new values at steps 5 and 10 only (the arm moves at every step)
+        assert all(fresh)
+    finally:
+        env.close()

@@ -292,6 +292,14 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         self._law.reset_to(self._law.ref_goal)
         self._warning_count = self._count_warnings()
 
+    def reset(self):
+        """robosuite's reset; after ``close()`` the simulation is built again (as a hard reset would), so a closed
+        env can be reused as stock robosuite envs, which hard-reset by default, can."""
+        if self.sim is None:
+            self._load_model()
+            self._initialize_sim()
+        return super().reset()
+
     def _reset_scene(self) -> None:
         """Place scene objects at reset (subclasses); ``self.object_start_xy`` is this episode's object spot."""
 
@@ -331,8 +339,8 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         if not self.lean_step:
             _, reward, done, info = super().step(a)
             # robosuite samples observables inside its substep loop, before _post_action's step1
-            # refreshes kinematics: sample again, so that observations are never a substep stale
-            return self._get_observations(force_update=True), reward, done, info
+            # refreshes kinematics: sample the control-rate ones again, so that they are never a substep stale
+            return self._observations_after_step(substeps_ran=True), reward, done, info
         if self.done:
             raise ValueError("executing action in terminated episode")
         self.timestep += 1
@@ -342,7 +350,7 @@ class PandaGraspEnv(GraspScoring, StateObservation, ManipulationEnv):
         if self.viewer is not None and self.renderer != "mujoco":
             self.viewer.update()
         self._state_is_current = True  # _evaluate computed it from this data: the observables need not again
-        return self._get_observations(force_update=True), reward, done, info
+        return self._observations_after_step(substeps_ran=False), reward, done, info
 
     def step_vector(self, action) -> tuple[np.ndarray, float, bool, bool, dict]:
         """Lean step for learning: (46-dim state, reward, terminated, truncated, info), no observables."""

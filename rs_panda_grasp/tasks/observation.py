@@ -11,7 +11,7 @@ from collections import OrderedDict
 
 import mujoco
 import numpy as np
-from robosuite.utils.observables import Observable, sensor
+from robosuite.utils.observables import NO_DELAY, Observable, sensor
 
 from rs_panda_grasp.tasks import compiled
 from rs_panda_grasp.tasks import state as S
@@ -96,6 +96,29 @@ class StateObservation:
             self.state_vector()
         self._state_is_current = False  # good for this one update only
         super()._update_observables(force=force)
+
+    def _observations_after_step(self, substeps_ran: bool) -> "OrderedDict[str, np.ndarray]":
+        """robosuite's observation dict after a policy step, each observable at its own sampling rate and delay.
+
+        An observable at the control rate without delay is sampled at the step's final state (robosuite samples
+        it at the first substep, before the last kinematics: a substep stale). Any other keeps robosuite's
+        timing: its timer advances by the step (here, on the lean path, whose compiled substeps ran no
+        observables; robosuite's loop did otherwise), so a rate of control_freq / 5 gives a new value every
+        5th step, as in any robosuite env.
+        """
+        if not self._state_is_current:
+            self.state_vector()
+        cache = self._obs_cache
+        for observable in self._observables.values():
+            if not observable.is_enabled():
+                continue
+            if observable._delayer is NO_DELAY and abs(observable._sampling_timestep - self.control_timestep) < 1e-12:
+                observable.update(timestep=0.0, obs_cache=cache, force=True)
+            elif not substeps_ran:
+                for _ in range(self.n_substeps):
+                    observable.update(timestep=self.model_timestep, obs_cache=cache)
+        self._state_is_current = False
+        return self._get_observations()
 
     # ----------------------------------------------------------------- state
     def state_vector(self) -> np.ndarray:

@@ -53,6 +53,20 @@ PASSTHROUGH = frozenset(
 )
 
 
+#: robosuite ManipulationEnv arguments these tasks fix, and what a user sets instead.
+ROBOSUITE_REPLACED = {
+    "initialization_noise": "fixed by the task; joint_noise (a share of each joint's range) randomises the start",
+    "controller_configs": "the paper's joint-velocity law is built in; set kv, max_joint_velocity, friction_smoothing",
+    "reward_shaping": "the reward is always the paper's shaped sum; set its terms' weights with reward={...}",
+    "reward_scale": "set the terms' weights with reward={...}",
+    "use_object_obs": "the object's state is always part of the paper's 46-dim state",
+    "gripper_types": "the Panda's own hand only (the state and the law assume it)",
+    "env_configuration": "one Panda only",
+    "placement_initializer": "place the object with object_xy, object_offset and object_xy_range",
+    "mount_types": "the Panda's default mount only",
+}
+
+
 @dataclass
 class TaskOptions:
     """Every grasp task's options (all keyword; ``robots`` must be ``"Panda"``)."""
@@ -134,6 +148,13 @@ class TaskOptions:
         return [f.name for f in dataclasses.fields(cls) if f.name != "robosuite_kwargs"]
 
     @classmethod
+    def unknown_message(cls, task: str, unknown: list[str], valid: list[str]) -> str:
+        """The refusal of unknown options; robosuite's own ones the task fixes say what replaces them."""
+        fixed = [f"{name!r}: {ROBOSUITE_REPLACED[name]}" for name in unknown if name in ROBOSUITE_REPLACED]
+        hint = f" ({'; '.join(fixed)})" if fixed else ""
+        return f"{task}: unknown option(s) {', '.join(map(repr, unknown))}{hint}; valid options: {', '.join(valid)}"
+
+    @classmethod
     def parse(cls, task: str, robots: Any, given: Mapping[str, Any], extra_names: tuple[str, ...],
               default_object_xy: Any, table_size: Any) -> tuple[TaskOptions, dict[str, Any]]:
         """Check ``robots`` and ``given`` (TypeError for unknown names, ValueError for bad values);
@@ -142,7 +163,7 @@ class TaskOptions:
         unknown = sorted(set(given) - own - PASSTHROUGH - set(extra_names))
         if unknown:
             valid = sorted(own | {"robots"}) + sorted(PASSTHROUGH - own - {"robots"}) + sorted(extra_names)
-            raise TypeError(f"{task}: unknown option(s) {', '.join(map(repr, unknown))}; valid options: {', '.join(valid)}")
+            raise TypeError(cls.unknown_message(task, unknown, valid))
         robot_list = [robots] if isinstance(robots, str) else list(robots)
         if robot_list != ["Panda"]:
             raise ValueError(f"{task} supports robots='Panda' only, got {robots!r}")
