@@ -316,14 +316,21 @@ def _penalty_weights(c: _Context) -> None:
 _SECTIONS = (_table1, _table2, _seeds, _sweep, _table3, _fig7, _figs8_9, _obstacles, _curves, _ppo_sac, _one_shot, _penalty_weights)
 
 
-def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None) -> pathlib.Path:
-    """Evaluate what the run holds and write REPORT.md with its figures; returns the report path."""
+def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | None = None, episodes: int = 10, workers: int | None = None,
+                 out: str | pathlib.Path | None = None) -> pathlib.Path:
+    """Evaluate what the run holds and write REPORT.md with its figures (in ``out``, default the run folder); returns its path."""
+    from rs_panda_grasp.files import output_problem
     from rs_panda_grasp.policies import check_episode_counts
 
     check_episode_counts(episodes, workers)
     run_dir = pathlib.Path(run_dir)
     if not run_dir.is_dir():
         raise FileNotFoundError(f"run directory {run_dir} {'is a file, not a folder' if run_dir.exists() else 'does not exist'}")
+    if (run_dir / "stage.yaml").is_file():
+        raise ValueError(f"{run_dir} is a stage folder; give its run folder, {run_dir.parent}")
+    out_dir = pathlib.Path(out) if out is not None else run_dir
+    if problem := output_problem(out_dir, folder=True):
+        raise ValueError(f"--out: {problem}")
     if runs_root is not None and not pathlib.Path(runs_root).is_dir():
         raise FileNotFoundError(f"--runs-root {runs_root} is not a folder (the sibling runs' parent)")
     run = load_run(run_dir)
@@ -331,8 +338,8 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
         raise ValueError(f"{run_dir}: no stage directories (with stage.yaml) found")
     forget_evaluations()
     root = pathlib.Path(runs_root) if runs_root else run_dir.parent
-    fig_dir = run_dir / "report"
-    fig_dir.mkdir(exist_ok=True)
+    fig_dir = out_dir / "report"
+    fig_dir.mkdir(parents=True, exist_ok=True)
     roles = classify(run)
     base = roles.get("base")
     missing: list[str] = []
@@ -350,22 +357,24 @@ def build_report(run_dir: str | pathlib.Path, runs_root: str | pathlib.Path | No
     for section in _SECTIONS:
         section(c)
     lines += ["## Missing", ""] + ([f"- {m}" for m in missing] or ["- nothing"]) + [""]
-    report = run_dir / "REPORT.md"
+    report = out_dir / "REPORT.md"
     atomic_write_text(report, "\n".join(lines))
     (fig_dir / "missing.json").write_text(json.dumps(missing, indent=2))
     return report
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.report", description="Write RUN_DIR/REPORT.md.")
+    parser = argparse.ArgumentParser(prog="python -m rs_panda_grasp.report", description="Write RUN_DIR/REPORT.md (or OUT/REPORT.md).")
     parser.add_argument("--verbose", action="store_true", help="also show robosuite's start-up and controller-loading messages")
     parser.add_argument("run_dir", help="a curriculum run folder (runs/<run>, holding its stage folders)")
     parser.add_argument("--runs-root", help="where sibling runs live (default: RUN_DIR's parent)")
     parser.add_argument("--episodes", type=int, default=100, help="evaluation episodes per table cell (default 100; paper: 10)")
     parser.add_argument("--workers", type=int, help="processes (default: min(2, cores))")
+    parser.add_argument("--out", help="write REPORT.md and report/ here instead of RUN_DIR (a quick --episodes 2 look then "
+                                      "leaves the run's report as it was)")
     args = parser.parse_args(argv)
     try:
-        path = build_report(args.run_dir, args.runs_root, args.episodes, args.workers)
+        path = build_report(args.run_dir, args.runs_root, args.episodes, args.workers, args.out)
     except (FileNotFoundError, ValueError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -139,10 +139,15 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs, tmp_path):
     (tmp_path / "afile").write_text("")
     with pytest.raises(FileNotFoundError, match="afile is a file, not a folder"):
         build_report(tmp_path / "afile", episodes=1, workers=1)
+    with pytest.raises(ValueError, match=r"mini/base is a stage folder; give its run folder, .*mini$"):
+        build_report(mini_runs / "mini" / "base", episodes=1, workers=1)
+    with pytest.raises(ValueError, match=r"--out: .* is a file, not a folder"):
+        build_report(mini_runs / "mini", episodes=1, workers=1, out=tmp_path / "afile")
     assert not (mini_runs / "mini" / "report").exists()
     run = load_run(mini_runs / "mini")
     assert set(classify(run)) == {"base", "redundancy", "smoothing", "obstacles"}
-    report = build_report(mini_runs / "mini", episodes=1, workers=1)
+    report = build_report(mini_runs / "mini", episodes=1, workers=1, out=tmp_path / "look")  # beside, not in, the run
+    assert report == tmp_path / "look" / "REPORT.md" and not (mini_runs / "mini" / "REPORT.md").exists()
     text = report.read_text()
     for heading in ("Table 1", "Table 2", "Table 3", "Fig. 7", "Figs. 8-9", "Learning curves", "One-shot", "Penalty weights"):
         assert heading in text
@@ -156,7 +161,8 @@ def test_report_has_tables_figures_and_lists_missing(mini_runs, tmp_path):
     # the obstacle stage is scored on R (the task kept), on the paper's scene and on any object with the cylinders
     assert sum(line.startswith("| obstacle-tuned | ") for line in text.splitlines()) == 3
     assert "any of the four objects on R with the two cylinders around it" in text
-    figures = mini_runs / "mini" / "report"
+    figures = tmp_path / "look" / "report"
+    assert not (mini_runs / "mini" / "report").exists()
     for name in ("fig7_joint_limits.png", "fig8_torques.png", "fig9_joint_velocities.png", "curves_steps.png", "curves_wall.png"):
         image = iio.imread(figures / name)
         assert image.shape[0] > 100 and image.std() > 1, name
