@@ -256,6 +256,19 @@ def reselect(cur: Curriculum, runs_dir: Path) -> int:
     return 0
 
 
+def reselect_problems(cur: Curriculum, runs_dir: Path) -> list[str]:
+    """Why ``--reselect`` would refuse a stage it would reselect (``--check --reselect``: nothing is evaluated)."""
+    from rs_panda_grasp.training.checkpoints import reselect_problem
+
+    problems = []
+    for stage in cur.stages:
+        stage_dir = runs_dir / cur.run / stage.name
+        unchanged = stage.settings.select == "best" and (stage_dir / "stage.yaml").is_file() and not _selection_changed(stage, stage_dir)
+        if not unchanged and (problem := reselect_problem(stage.settings.select, stage_dir)):
+            problems.append(problem)
+    return problems
+
+
 def select_stages(cur: Curriculum, seed: int | None, names: list[str] | None) -> Curriculum:
     """The curriculum with every stage's seed replaced (run folder ``<run>/seed_<k>``) and/or only some stages."""
     stages = cur.stages
@@ -327,6 +340,9 @@ def main(argv: list[str] | None = None) -> int:
     for note in start_distribution_notes(cur):
         print(note)
     if args.check:
+        if args.reselect and (problems := reselect_problems(cur, args.runs_dir)):
+            print("\n".join(problems), file=sys.stderr)  # what --reselect itself would refuse
+            return USAGE_EXIT
         print(f"{cur.path}: ok, {len(cur.stages)} stage{'s' if len(cur.stages) != 1 else ''} -> {args.runs_dir / cur.run}")
         return 0
     if args.reselect:

@@ -323,7 +323,7 @@ def evaluate(
     """
     from rs_panda_grasp.gym_env import task_class
     from rs_panda_grasp.perturbations import Perturbations
-    from rs_panda_grasp.policies import check_episode_counts, load
+    from rs_panda_grasp.policies import check_episode_counts, load, policy_notes
 
     check_episode_counts(episodes, workers)
     perturb = Perturbations.parse(perturbations)
@@ -355,8 +355,7 @@ def evaluate(
         **summarise(per_episode),
         "per_episode": per_episode,
     }
-    if not getattr(probe, "sees_object_orientation", True):  # it feeds itself the upright quaternion, whatever the task
-        result["policy_object_orientation"] = "ignored (trained with observe_object_orientation false)"
+    result.update(policy_notes(probe))  # an unfinished stage's weights, a policy blind to the object's orientation
     if traces:
         result["trace"] = traces[0]
     return result

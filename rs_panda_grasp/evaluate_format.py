@@ -69,6 +69,7 @@ def format_result(result: dict) -> str:
             f"{result['checkpoint']} on {result['env']} "
             + " ".join(f"{k}={v}" for k, v in result["env_options"].items() if k != "reward")
             + "".join(f"\n  perturbed          {k}={v}" for k, v in result.get("perturbations", {}).items())
+            + (f"\n  weights            {result['weights']}" if "weights" in result else "")
             + (f"\n  object orientation {result['policy_object_orientation']}" if "policy_object_orientation" in result else ""),
             _success_line(result),
             f"  mean return        {result['mean_return']:.1f} +- {result['std_return']:.1f}",

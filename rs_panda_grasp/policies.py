@@ -85,6 +85,8 @@ def parse_teacher_spec(spec: str) -> dict[str, Any]:
         key, eq, value = item.partition("=")
         if not eq:
             raise ValueError(f"{spec!r}: teacher option {item!r} must look like key=value")
+        if key.strip() in options:  # as a repeated --env-option is refused: which one was meant?
+            raise ValueError(f"{spec!r}: teacher option {key.strip()!r} is given twice")
         options[key.strip()] = yaml.safe_load(value)
     problem = teacher_problem(options)
     if problem is not None:
@@ -147,6 +149,16 @@ class LimitExitPolicy:
         return np.concatenate([arm, [-1.0]])
 
 
+def policy_notes(policy: Any) -> dict[str, str]:
+    """What an evaluation's record says of the policy beyond its name: the weights of an unfinished stage, a blind one."""
+    notes = {}
+    if getattr(policy, "unfinished_weights", None) is not None:
+        notes["weights"] = f"{policy.unfinished_weights} (the stage is unfinished: no final/, so its latest checkpoint)"
+    if not getattr(policy, "sees_object_orientation", True):  # it feeds itself the upright quaternion, whatever the task
+        notes["policy_object_orientation"] = "ignored (trained with observe_object_orientation false)"
+    return notes
+
+
 class CheckpointPolicy:
     """A trained SB3 policy with its observation normalisation, acting deterministically.
 
@@ -170,6 +182,12 @@ class CheckpointPolicy:
                 "observations and cannot be evaluated without their statistics"
             )
         self.name = str(self.path)
+        #: A stage folder without final/ loads its latest checkpoint: which one, for the record (None otherwise).
+        self.unfinished_weights = None
+        if (self.path / "stage.yaml").is_file() and not (self.path / "final" / "model.zip").is_file():
+            from rs_panda_grasp.training.checkpoints import latest_checkpoint
+
+            self.unfinished_weights = latest_checkpoint(self.path)
         self.tanh = tanh_in_env(self.stage_config)  # the policy acts in pre-tanh space (squash: env)
         self.sees_object_orientation = observes_object_orientation(self.env_options)
 

@@ -655,6 +655,8 @@ def test_reselect_chooses_final_again_without_training_and_loses_nothing(tmp_pat
     path = write_config(tmp_path, reselected)
     assert main([str(path), "--runs-dir", str(runs), "--no-progress"]) == 2  # a plain run refuses the changed config
     assert (stage / "final" / "model.zip").read_bytes() == last_weights
+    assert main([str(path), "--runs-dir", str(runs), "--check", "--reselect"]) == 0  # nothing to refuse, nothing done
+    assert not (stage / "previous_selection").exists()
     assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 0
 
     assert (stage / "last" / "model.zip").read_bytes() == last_weights
@@ -674,6 +676,7 @@ def test_reselect_chooses_final_again_without_training_and_loses_nothing(tmp_pat
     before = {p: p.read_bytes() for p in stage.rglob("*") if p.is_file()}
     assert main([str(path), "--runs-dir", str(runs), "--reselect"]) == 0  # the same selection again: nothing to do
     more = {**reselected, "defaults": {**reselected["defaults"], "selection": {"episodes": 3, "env_options": scored}}}
+    assert main([str(write_config(tmp_path, more)), "--runs-dir", str(runs), "--check", "--reselect"]) == 2  # --check says it too
     assert main([str(write_config(tmp_path, more)), "--runs-dir", str(runs), "--reselect"]) == 2  # once only: previous_selection/ exists
     longer = {**reselected, "stages": [{"name": "base", "timesteps": 400}]}
     assert main([str(write_config(tmp_path, longer)), "--runs-dir", str(runs), "--reselect"]) == 2  # not a selection key

@@ -204,6 +204,7 @@ def test_teacher_spec_runs_the_pretraining_teacher_with_its_options():
         ("teacher:limit_push=fast", "a number for teacher.limit_push"),
         ("teacher:limit_push", "must look like key=value"),
         ("teacher:stateless=false", "unknown 'stateless'"),  # the teacher is stateless by definition
+        ("teacher:limit_push=2,limit_push=3", "teacher option 'limit_push' is given twice"),
     ],
 )
 def test_bad_teacher_spec_names_the_option(spec, message):
@@ -325,3 +326,20 @@ def test_result_files_are_refused_where_they_would_replace_a_stage_s_own_files(t
     assert main(["scripted", "--env", "PandaGraspCube", "--env-option", "horizon=20", "--episodes", "1", "--workers", "1",
                  "--json", str(stage / "eval_extra.json"), "--trace", str(tmp_path / "new" / "t.npz")]) == 0
     assert (stage / "eval_extra.json").is_file() and np.load(tmp_path / "new" / "t.npz")["torque"].shape[0] == 20
+
+
+def test_an_unfinished_stage_says_which_checkpoint_it_evaluated(tmp_path):
+    """A stage folder without final/ loads its latest checkpoints/step_N; the result and its header say which."""
+    import shutil
+
+    from rs_panda_grasp.evaluate_format import format_result
+
+    shipped = Path(__file__).resolve().parents[1] / "runs" / "recommended" / "base"
+    stage = tmp_path / "base"
+    (stage / "checkpoints").mkdir(parents=True)
+    shutil.copy(shipped / "stage.yaml", stage / "stage.yaml")
+    shutil.copytree(shipped / "final", stage / "checkpoints" / "step_4800")
+    result = evaluate(str(stage), "PandaGraspCube", {"horizon": 10}, episodes=1, workers=1)
+    assert result["weights"].startswith(str(stage / "checkpoints" / "step_4800")) and "unfinished" in result["weights"]
+    assert "  weights            " in format_result(result)
+    assert "weights" not in evaluate(str(shipped), "PandaGraspCube", {"horizon": 10}, episodes=1, workers=1)

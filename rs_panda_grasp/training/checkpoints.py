@@ -175,3 +175,19 @@ def save_checkpoint(model: Any, vecnorm: Any, directory: Path, wall_seconds: flo
         (tmp / "checkpoint.json").write_text(json.dumps(meta) + "\n")
 
     atomic_dir(directory, fill)
+
+
+def reselect_problem(select: str, stage_dir: Path) -> str | None:
+    """Why ``--reselect`` cannot choose the stage's ``final/`` again (None: it can); ``--check --reselect`` asks it too."""
+    if not (stage_dir / "DONE").is_file():
+        return f"{stage_dir}: not finished (no DONE): run the stage instead"
+    if select != "best":
+        return f"{stage_dir}: --reselect needs select: best in the config (it has {select!r})"
+    if not step_checkpoints(stage_dir):
+        return f"{stage_dir}: no checkpoints/step_* kept, nothing to choose from"
+    before = yaml.safe_load((stage_dir / "stage.yaml").read_text())
+    if not (stage_dir / "last" / "model.zip").is_file() and before.get("select", "last") != "last":
+        return f"{stage_dir}: no last/ and final/ is a selected copy: the last weights are not kept"
+    if (stage_dir / "previous_selection").exists():
+        return f"{stage_dir / 'previous_selection'} exists: a stage is reselected once; move it away first"
+    return None

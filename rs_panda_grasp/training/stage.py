@@ -32,7 +32,6 @@ from pathlib import Path
 from typing import Any
 
 import torch as th
-import yaml
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
 
@@ -49,9 +48,9 @@ from rs_panda_grasp.training.callbacks import (
 from rs_panda_grasp.training.checkpoints import (
     latest_checkpoint,
     load_policy,
+    reselect_problem,
     resolve_checkpoint,
     save_checkpoint,
-    step_checkpoints,
     step_folder,
 )
 from rs_panda_grasp.training.config import Stage, stage_yaml
@@ -118,7 +117,7 @@ def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = p
     run and ``DONE`` is written again.
     """
     if not (stage_dir / "DONE").is_file():
-        raise ValueError(f"{stage_dir}: not finished (no DONE): run the stage instead")
+        raise ValueError(reselect_problem(stage.settings.select, stage_dir))
     with folder_lock(stage_dir):
         _move_selection_aside(stage, stage_dir, log)
     return run_stage(stage, stage_dir, None, progress=False, log=log)
@@ -126,17 +125,10 @@ def reselect_stage(stage: Stage, stage_dir: Path, log: Callable[[str], None] = p
 
 def _move_selection_aside(stage: Stage, stage_dir: Path, log: Callable[[str], None]) -> None:
     """Check that the (finished) stage can be reselected, and move its records to ``previous_selection/``."""
-    if stage.settings.select != "best":
-        raise ValueError(f"{stage_dir}: --reselect needs select: best in the config (it has {stage.settings.select!r})")
-    if not step_checkpoints(stage_dir):
-        raise ValueError(f"{stage_dir}: no checkpoints/step_* kept, nothing to choose from")
-    before = yaml.safe_load((stage_dir / "stage.yaml").read_text())
-    last, final = stage_dir / "last", stage_dir / "final"
-    if not (last / "model.zip").is_file() and before.get("select", "last") != "last":
-        raise ValueError(f"{stage_dir}: no last/ and final/ is a selected copy: the last weights are not kept")
-    previous = stage_dir / "previous_selection"
-    if previous.exists():
-        raise ValueError(f"{previous} exists: a stage is reselected once; move it away first")
+    problem = reselect_problem(stage.settings.select, stage_dir)
+    if problem:
+        raise ValueError(problem)
+    last, final, previous = stage_dir / "last", stage_dir / "final", stage_dir / "previous_selection"
 
     def keep_records(tmp: Path) -> None:
         for name in ("stage.yaml", "eval.json", "selection.json"):
