@@ -166,6 +166,8 @@ def test_robosuite_users_find_what_replaces_the_options_the_task_fixes_and_a_clo
         robosuite.make("PandaGraspCube", robots="Panda", initialization_noise={"magnitude": 0.1, "type": "gaussian"})
     with pytest.raises(TypeError, match=r"'controller_configs': the paper's joint-velocity law is built in; set kv"):
         robosuite.make("PandaGraspCube", robots="Panda", controller_configs={})
+    with pytest.raises(ValueError, match=r"seed must be a whole number >= 0 \(or None\), got 'abc'"):  # was numpy's SeedSequence error
+        robosuite.make("PandaGraspCube", robots="Panda", seed="abc")
     with pytest.raises(ValueError, match=r"use_camera_obs: this front end returns the 46-dim state only"):
         gymnasium.make("rs_panda_grasp/PandaGraspCube-v0", use_camera_obs=True, has_offscreen_renderer=True)
     env = gymnasium.make("rs_panda_grasp/PandaGraspCube-v0", joint_noise=0.02)

@@ -370,3 +370,17 @@ def test_curriculum_check_refuses_a_missing_cuda_device_with_exit_2(tmp_path, ca
     assert main([str(write(tmp_path, with_stage(device="cuda"))), "--check", "--runs-dir", str(tmp_path / "runs")]) == 2
     assert "stages[1].device: 'cuda' is not available here" in capsys.readouterr().err
     assert not (tmp_path / "runs").exists()
+
+
+def test_the_other_algorithms_section_on_a_stage_is_refused(tmp_path):
+    """ppo: keys on a SAC stage (or sac: on a PPO one) were silently ignored; in defaults both may stand."""
+    def load(stage: dict, defaults: dict | None = None):
+        path = tmp_path / "c.yaml"
+        path.write_text(yaml.safe_dump({"run": "c", "defaults": defaults or {}, "stages": [{"name": "base", "timesteps": 100, **stage}]}))
+        return load_config(path, check_envs=False)
+
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.ppo: a sac stage does not read it; its settings go under sac:"):
+        load({"algo": "sac", "ppo": {"n_epochs": 5}})
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.sac: a ppo stage does not read it"):
+        load({"sac": {"batch_size": 64}})
+    assert load({"algo": "sac"}, defaults={"ppo": {"n_epochs": 5}, "sac": {"batch_size": 64}}).stages[0].algo == "sac"

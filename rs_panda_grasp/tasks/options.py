@@ -174,6 +174,9 @@ class TaskOptions:
         return opts, extra
 
     def _validate(self, default_object_xy: Any, table_size: Any) -> None:
+        seed = self.robosuite_kwargs.get("seed")
+        if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ValueError(f"seed must be a whole number >= 0 (or None), got {seed!r}")
         given_xy = self.object_xy
         self.object_xy = _xy_option("object_xy", default_object_xy if given_xy is None else given_xy)
         given_offset, given_range = self.object_offset, self.object_xy_range

@@ -276,6 +276,8 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             fail(f"{where}.name", f"duplicate stage name {name!r}")
         if cfg["timesteps"] is None:
             fail(f"{where}.timesteps", "missing")
+        if (unread := "sac" if cfg["algo"] == "ppo" else "ppo") in stage_raw:  # defaults may hold both, for mixed runs
+            fail(f"{where}.{unread}", f"a {cfg['algo']} stage does not read it; its settings go under {cfg['algo']}:")
         if check_envs:
             check_task(f"{where}.", cfg["env"], cfg["env_options"], stage_raw)
         if check_device and (problem := C.device_problem(cfg["device"])):
