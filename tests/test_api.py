@@ -176,3 +176,10 @@ def test_robosuite_users_find_what_replaces_the_options_the_task_fixes_and_a_clo
     again, _ = env.reset(seed=5)
     assert np.array_equal(first, again) and env.step(env.action_space.sample())[0].shape == first.shape
     env.close()
+
+
+@pytest.mark.parametrize(("flag", "value"), [("terminate_on_success", "false"), ("lean_step", 1), ("hard_reset", "no")])
+def test_a_task_flag_must_be_a_boolean(flag, value):
+    """bool("false") is True: a string or a number passed as a flag was taken as true."""
+    with pytest.raises(ValueError, match=f"{flag} must be true or false, got {value!r}"):
+        robosuite.make("PandaGraspCube", robots="Panda", **{flag: value})

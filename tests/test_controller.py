@@ -155,10 +155,13 @@ def test_composite_controller_is_registered_and_loadable():
     assert json.loads(CONFIG_PATH.read_text())["body_parts"]["arms"]["right"]["gripper"]["type"] == "PAPER_FINGER_POSITION"
 
 
-def test_robot_control_path_matches_lean_path(make_env):
-    """robosuite's generic Robot.control path, with our composite controller, gives the same motion."""
-    lean = make_env("PandaGraspCube")
-    generic = make_env("PandaGraspCube", lean_step=False)
+@pytest.mark.parametrize("physics_timestep", [0.002, 0.001])
+def test_robot_control_path_matches_lean_path(make_env, physics_timestep):
+    """robosuite's generic Robot.control path, with our composite controller, gives the same motion, also at
+    deploy_check's 1 kHz (the controller once took robosuite's 2 ms macro for the timestep: half the substeps)."""
+    lean = make_env("PandaGraspCube", physics_timestep=physics_timestep)
+    generic = make_env("PandaGraspCube", lean_step=False, physics_timestep=physics_timestep)
+    assert generic.robots[0].part_controllers["right"].law.n_substeps == lean.n_substeps
     assert type(generic.robots[0].composite_controller).__name__ == "PaperJointVelocityComposite"
     rng = np.random.default_rng(0)
     for _ in range(100):

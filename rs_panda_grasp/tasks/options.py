@@ -212,11 +212,11 @@ class TaskOptions:
         self.joint_limit_tolerance = float(self.joint_limit_tolerance)
         if self.contact_geoms not in ("pads", "fingers"):
             raise ValueError(f"contact_geoms must be 'pads' or 'fingers', got {self.contact_geoms!r}")
-        if not isinstance(self.observe_object_orientation, (bool, np.bool_)):
-            raise ValueError(f"observe_object_orientation must be true or false, got {self.observe_object_orientation!r}")
-        self.observe_object_orientation = bool(self.observe_object_orientation)
-        self.terminate_on_success = bool(self.terminate_on_success)
-        self.lean_step = bool(self.lean_step)
+        for flag in ("observe_object_orientation", "terminate_on_success", "lean_step", "hard_reset"):
+            value = getattr(self, flag)
+            if not isinstance(value, (bool, np.bool_)):  # bool("false") is True: a string must not pass as a flag
+                raise ValueError(f"{flag} must be true or false, got {value!r}")
+            setattr(self, flag, bool(value))
         horizon = self.horizon
         if isinstance(horizon, (bool, np.bool_)) or not isinstance(horizon, (int, np.integer)) or horizon < 1:
             raise ValueError(f"horizon must be a whole number of policy steps >= 1, got {horizon!r}")

@@ -76,6 +76,10 @@ class GracefulInterrupt(BaseCallback):
         return not self.requested
 
     def _on_training_end(self) -> None:
+        self.restore()
+
+    def restore(self) -> None:
+        """Put the SIGINT handler of before ``learn`` back (idempotent; SB3 skips ``_on_training_end`` when learn raises)."""
         if self._previous is not None:
             signal.signal(signal.SIGINT, self._previous)
             self._previous = None

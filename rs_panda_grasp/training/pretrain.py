@@ -50,6 +50,7 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.vec_env import VecNormalize
 
+from rs_panda_grasp.files import atomic_write_text
 from rs_panda_grasp.gym_env import GraspGymEnv, without_warm_start
 from rs_panda_grasp.scripted import nominal_hand_rotation
 from rs_panda_grasp.threads import single_blas_thread
@@ -296,4 +297,4 @@ def record_before(before: dict[str, Any], warm: bool, log: Callable[[str], None]
 
 
 def write_result(result: PretrainResult, path: Path) -> None:
-    path.write_text(json.dumps(result.as_dict(), indent=2) + "\n")
+    atomic_write_text(path, json.dumps(result.as_dict(), indent=2) + "\n")  # whole or not at all, as every stage record

@@ -214,6 +214,8 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
                 if not non_finite_parameters(model):
                     raise
                 raise diverged(stage_dir, model) from exc  # save nothing from here
+            finally:
+                interrupt.restore()  # SB3 ends its callbacks only when learn returns: not on these raises
         wall = curve.wall_seconds if remaining > 0 else wall_offset
         save_checkpoint(model, vecnorm, stage_dir / ("last" if cfg.select == "best" else "final"), wall, keep_buffer)
     finally:
