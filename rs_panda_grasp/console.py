@@ -1,7 +1,7 @@
 """A quiet console: robosuite's start-up notes and per-env controller messages stay out of our commands.
 
 robosuite prints, at import, that there is no private macro file, no robosuite_models and no mink
-IK (harmless for a Panda task, FACTS.md), and "Loading controller configuration" at every env it
+IK (harmless for a Panda task, docs/facts.md), and "Loading controller configuration" at every env it
 builds (four times per training stage). :func:`quiet_robosuite` filters exactly those messages
 from robosuite's logger, before robosuite is imported; every other robosuite warning, MuJoCo's own
 warnings (instability) and ours still show. Nothing is filtered when the user asks to see it:

@@ -1,7 +1,7 @@
 """The Franka Emika Panda's published command limits, named once (deploy_check checks them, export states them).
 
 Sources, joints 1-7: libfranka ``include/franka/rate_limiting.h`` for velocity, acceleration and jerk
-(as ../shared/FACTS.md records them) and for the torque rate (``kMaxTorqueRate``, 1000 N m/s nominal);
+(as docs/facts.md records them) and for the torque rate (``kMaxTorqueRate``, 1000 N m/s nominal);
 the Panda's datasheet for the joint torques (87 N m on joints 1-4, 12 N m on 5-7).
 """
 

@@ -299,8 +299,7 @@ class PaperJointVelocityController(Controller):
         self.control_dim = len(self.qvel_index)
         self.input_min = -np.ones(self.control_dim)
         self.input_max = np.ones(self.control_dim)
-        # the model's own timestep: robosuite's model_timestep is macros.SIMULATION_TIMESTEP (2 ms) whatever the task set
-        n_substeps = max(1, int(round((1.0 / policy_freq) / float(self.sim.model._model.opt.timestep))))
+        n_substeps = max(1, int(round((1.0 / policy_freq) / float(self.sim.model._model.opt.timestep))))  # not robosuite's 2 ms macro
         model = self.sim.model._model
         if actuator_indices is None:
             actuator_indices = [int(np.flatnonzero(model.actuator_trnid[:, 0] == j)[0]) for j in self.joint_index]

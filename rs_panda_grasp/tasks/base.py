@@ -9,7 +9,7 @@ ids; ``_setup_observables`` exposes the paper's 46-dim state as robosuite observ
 
 The lean step path
 ------------------
-robosuite's generic ``Robot.control`` machinery costs most of an env step (FACTS.md), so by
+robosuite's generic ``Robot.control`` machinery costs most of an env step (docs/facts.md), so by
 default (``lean_step=True``) ``step`` drives the same controller law directly on MuJoCo's
 buffers: per physics substep ``ctrl <- law(state)``, ``mj_step2``, ``mj_step1``. Keeping
 ``mj_step1`` *after* the integration means positions, velocities, contacts, ``qM`` and

@@ -3,7 +3,7 @@
 All four objects (6 cm cube, 4 cm cube, cylinder, screwdriver) are in the MuJoCo model from the
 start; each reset draws the family to grasp from ``self.rng`` and parks the others on the floor
 well away from the robot, so switching objects never re-parses the XML (a hard reset costs
-~0.15 s, FACTS.md). The grasped object's ids (body, free joint, geoms) are re-pointed at reset;
+~0.15 s, docs/facts.md). The grasped object's ids (body, free joint, geoms) are re-pointed at reset;
 everything else (state, reward, success, scripted grasp) reads them and is unchanged. The parked
 objects are not in the state, so the policy sees exactly what it sees on the single-object tasks.
 

@@ -1,7 +1,7 @@
 """Demonstration-initialised PPO: the actor cloned from the scripted grasp (DAgger), the critic fit to returns.
 
 Why: on randomised starts the paper's recipe, even with the reverse curriculum, lifted from q0
-in ~3% of training episodes after 2.3M steps (FACTS.md). The scripted grasp
+in ~3% of training episodes after 2.3M steps (docs/facts.md). The scripted grasp
 (:mod:`rs_panda_grasp.scripted`) succeeds on every object and position, so it is a teacher: PPO
 then starts from a policy that already grasps, and its updates refine it under the task's reward.
 

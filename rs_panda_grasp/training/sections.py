@@ -209,7 +209,7 @@ class StageSection:
     start_from: str | None = option(None, C.optional(C.string), "null (scratch) | an earlier stage's name | a checkpoint path")
     vec_env: str = option("dummy", C.choice(VEC_ENVS), "dummy (one process) | subproc (one worker per env)")
     # Measured (bench_train, PPO steps per CPU-second of the training process, this 2-core machine):
-    # 8 envs 2,135, 12 envs 2,311, 16 envs 2,394-2,494; SubprocVecEnv loses here (FACTS.md).
+    # 8 envs 2,135, 12 envs 2,311, 16 envs 2,394-2,494; SubprocVecEnv loses here (docs/facts.md).
     n_envs: int = option(16, C.integer(1), "parallel training envs")
     device: str = option("cpu", C.torch_device, "torch device: cpu | auto (CUDA when there is one) | cuda[:N] | mps; one this machine lacks is refused")
     torch_threads: int = option(1, C.integer(1), "torch threads")
