@@ -10,7 +10,9 @@ import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parent.parent / "rs_panda_grasp"
-CLIS = ("curriculum", "evaluate", "stress", "video", "report", "bench", "bench_train", "demo", "sweep", "export", "deploy_check", "envelope")
+#: Modules with a command line that are libraries too: training writes its stage records with provenance's
+#: record_environment; its command line only reads them.
+LIBRARIES_WITH_A_COMMAND = {"rs_panda_grasp.provenance"}
 #: What the task layer may import: itself, the reward terms and the controller.
 TASK_LAYER = ("rs_panda_grasp.tasks", "rs_panda_grasp.rewards", "rs_panda_grasp.controllers")
 MAX_LINES = 400
@@ -74,9 +76,19 @@ def test_tasks_import_nothing_of_training_or_the_script():
             assert not outside, f"{name} imports {outside}"
 
 
+def _command_lines() -> set[str]:
+    """Every module that runs as ``python -m`` (an ``if __name__ == "__main__":`` statement), found, not listed."""
+    def runs_as_main(path: Path) -> bool:
+        return any(isinstance(node, ast.If) and isinstance(node.test, ast.Compare) and isinstance(node.test.left, ast.Name)
+                   and node.test.left.id == "__name__" for node in ast.parse(path.read_text()).body)
+
+    return {name for name, path in _modules().items() if runs_as_main(path)}
+
+
 def test_training_imports_no_command_line_module():
     graph = _graph()
-    clis = {f"rs_panda_grasp.{c}" for c in CLIS}
+    clis = _command_lines() - LIBRARIES_WITH_A_COMMAND
+    assert {"rs_panda_grasp.curriculum", "rs_panda_grasp.evaluate", "rs_panda_grasp.tasks.gallery"} <= clis  # found, not listed
     for name, imported in graph.items():
         if name.startswith("rs_panda_grasp.training"):
             assert not imported & clis, f"{name} imports {sorted(imported & clis)}"

@@ -390,7 +390,7 @@ def stage_yaml(stage: Stage) -> str:
 
 
 def make_stage(overrides: Mapping[str, Any], name: str = "stage") -> Stage:
-    """A stage from keyword overrides of the defaults, checked like a config file (for benchmarks, tests)."""
+    """A stage from keyword overrides of the defaults, its keys and values checked as a config file's (not the checks across stages and sections that load_config adds); for benchmarks and tests."""
 
     def fail(key: str, problem: str) -> None:
         raise ConfigError(f"(make_stage): {key}: {problem}")

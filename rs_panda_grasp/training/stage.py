@@ -169,7 +169,7 @@ def train_until_final(stage: Stage, stage_dir: Path, start: Path | None, progres
             ckpt = resolve_checkpoint(start) if start is not None else None
             model, vecnorm = models.build_model(stage, venv, ckpt)
             wall_offset = 0.0
-            if stage.section("pretrain").rounds > 0:  # from a warm start: DAgger fine-tuning
+            if stage.section("pretrain").rounds > 0:  # DAgger: cloning the script from scratch, or fine-tuning a warm start
                 from rs_panda_grasp.training.pretrain import pretrain, write_result
                 from rs_panda_grasp.training.pretrain_sac import pretrain_sac
 
