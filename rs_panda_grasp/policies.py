@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from rs_panda_grasp.rewards import joint_limit_band
 from rs_panda_grasp.rollout import Policy
 from rs_panda_grasp.scripted import ScriptedGrasp
 from rs_panda_grasp.tasks.base import PandaGraspEnv
@@ -144,7 +143,7 @@ class LimitExitPolicy:
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         env = self.env
         q = env._mj_data.qpos[env._arm_qpos]
-        band = joint_limit_band(env._joint_low, env._joint_high, env.joint_limit_tolerance)
+        band = env._joint_band  # the task's own band (rewards.joint_limit_band of its limits and tolerance)
         arm = np.where(q - env._joint_low < band, 1.0, 0.0) - np.where(env._joint_high - q < band, 1.0, 0.0)
         return np.concatenate([arm, [-1.0]])
 

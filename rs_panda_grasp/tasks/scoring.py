@@ -67,9 +67,13 @@ class GraspScoring:
         return self._evaluate(np.zeros(ACTION_DIM) if action is None else np.asarray(action, dtype=np.float64))[0]
 
     def _check_success(self) -> bool:
-        """Both fingers touch the object and it is ``lift_height`` above its rest height."""
+        """Both fingers touch the object and it is ``lift_height`` above its rest height (robosuite hook)."""
         left, right = self.finger_contacts()
-        return bool(left and right and self.object_height() > self.lift_height)
+        return self._is_success(left, right, self.object_height())
+
+    def _is_success(self, left: bool, right: bool, height: float) -> bool:
+        """The task's success, one rule for the hook and the per-step scoring: grasped by both pads, lifted."""
+        return bool(left and right and height > self.lift_height)
 
     @property
     def reward_scale(self) -> float:
@@ -93,7 +97,7 @@ class GraspScoring:
         left, right = self.finger_contacts()
         height = self.object_height()
         grasped = left and right
-        success = bool(grasped and height > self.lift_height)
+        success = self._is_success(left, right, height)
         phase = R.LIFT if distance < self.lift_switch_distance else R.REACH
         grip = float(action[GRIPPER])
         collision = self.obstacle_collision(object_lifted=height > LIFTED_HEIGHT)
