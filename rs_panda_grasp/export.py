@@ -33,6 +33,7 @@ from torch import nn
 from rs_panda_grasp.export_metadata import metadata
 from rs_panda_grasp.files import atomic_file, output_file, output_problem
 from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
+from rs_panda_grasp.training.algorithms import uses_sbx
 
 #: File formats by suffix.
 FORMATS = {".onnx": "onnx", ".pt": "torchscript"}
@@ -118,7 +119,7 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
             "observations and cannot be exported without their statistics"
         )
     algo = stage_config.get("algo")
-    if algo == "sac" and (stage_config.get("sac") or {}).get("backend", "sb3") == "sbx":
+    if uses_sbx(stage_config):
         from rs_panda_grasp.training.sac_sbx import sbx_actor_mean
 
         actor, squash = sbx_actor_mean(model, stage_config), True  # the flax weights copied into torch

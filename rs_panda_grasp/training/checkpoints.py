@@ -17,7 +17,7 @@ from typing import Any
 import yaml
 
 from rs_panda_grasp.files import atomic_dir
-from rs_panda_grasp.training.algorithms import ALGORITHMS, algorithm_class
+from rs_panda_grasp.training.algorithms import ALGORITHMS, algorithm_class, uses_sbx
 
 _STEP_NAME = re.compile(r"step_([0-9]+)")
 
@@ -133,7 +133,7 @@ def load_policy(path: str | Path, device: str = "cpu") -> tuple[Any, Any, dict[s
     if algo not in ALGORITHMS:
         raise CheckpointError(f"{path}: stage.yaml names unknown algo {algo!r}")
     try:
-        if algo == "sac" and (ckpt.stage_config.get("sac") or {}).get("backend", "sb3") == "sbx":
+        if uses_sbx(ckpt.stage_config):
             from rs_panda_grasp.training.sac_sbx import load_sbx
 
             model = load_sbx(ckpt.model_path)  # JAX picks its own device

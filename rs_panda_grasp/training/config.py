@@ -40,7 +40,7 @@ import yaml
 from rs_panda_grasp.plugins import PLUGIN_HINT
 from rs_panda_grasp.rewards import BASELINE_WEIGHTS
 from rs_panda_grasp.training import checks as C
-from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS
+from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS, sac_backend, uses_sbx
 from rs_panda_grasp.training.sections import (
     PAPER_ROLLOUT_STEPS,
     SECTIONS,
@@ -299,7 +299,7 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
             fail(f"{where}.pretrain.workers", "more than 1 needs policy.squash env or false (the squashed policy samples through SB3 alone)")
         if cfg["pretrain"]["mean_rounds"] > cfg["pretrain"]["rounds"]:
             fail(f"{where}.pretrain.mean_rounds", f"more than the stage's {cfg['pretrain']['rounds']} rounds")
-        if _sac_backend(cfg) == "sbx" and cfg["sac"]["target_update_interval"] != 1:
+        if uses_sbx(cfg) and cfg["sac"]["target_update_interval"] != 1:
             fail(f"{where}.sac.target_update_interval", "must be 1 with backend sbx (it updates the targets every step)")
         start_stage, start_path = None, None
         start = cfg["start_from"]
@@ -309,16 +309,16 @@ def load_config(path: str | Path, *, check_envs: bool = True, check_checkpoints:
                 start_stage = start
                 if earlier[start].algo != cfg["algo"]:
                     fail(f"{where}.start_from", f"stage {start!r} trained {earlier[start].algo}, this stage uses {cfg['algo']}")
-                elif _sac_backend(earlier[start].config) != _sac_backend(cfg):
-                    fail(f"{where}.start_from", f"stage {start!r} trained sac on {_sac_backend(earlier[start].config)}, "
-                         f"this stage uses sac.backend {_sac_backend(cfg)}")
+                elif sac_backend(earlier[start].config) != sac_backend(cfg):
+                    fail(f"{where}.start_from", f"stage {start!r} trained sac on {sac_backend(earlier[start].config)}, "
+                         f"this stage uses sac.backend {sac_backend(cfg)}")
                 elif mismatch := policy_mismatch(earlier[start].config.get("policy", {}), cfg["policy"], cfg["algo"]):
                     fail(f"{where}.policy", f"{mismatch} in stage {start!r}, which it starts from: {WARM_START_NOTE}")
             elif start == name or any(s.get("name") == start for s in stages_raw[i:] if isinstance(s, dict)):
                 fail(f"{where}.start_from", f"stage {start!r} does not come before this stage")
             elif check_checkpoints:
                 start_path = Path(start)
-                problem = _checkpoint_problem(start_path, cfg["algo"], _sac_backend(cfg), cfg["policy"])
+                problem = _checkpoint_problem(start_path, cfg["algo"], sac_backend(cfg), cfg["policy"])
                 if problem:
                     fail(f"{where}.{'policy' if problem.startswith('policy: ') else 'start_from'}", problem.removeprefix("policy: "))
                 # resolved for loading; stage.yaml keeps the path as written, so that a shipped run
@@ -348,13 +348,6 @@ def _check_sac_pretrain(where: str, cfg: Mapping[str, Any], fail: Callable[[str,
              f"({pre['rounds']} rounds x {pre['episodes_per_round']} episodes x {horizon} steps)")
 
 
-def _sac_backend(stage_config: Mapping[str, Any]) -> str | None:
-    """A SAC stage's ``sac.backend`` (sb3 for stage.yaml files from before the key); None for PPO."""
-    if stage_config.get("algo") != "sac":
-        return None
-    return (stage_config.get("sac") or {}).get("backend", "sb3")
-
-
 def _checkpoint_problem(path: Path, algo: str, backend: str | None = None, policy: Mapping[str, Any] | None = None) -> str | None:
     """Why ``path`` is not a loadable checkpoint for ``algo`` (and SAC ``backend``, and networks as ``policy``'s; None if it is)."""
     from rs_panda_grasp.training.checkpoints import CheckpointError, resolve_checkpoint
@@ -368,8 +361,8 @@ def _checkpoint_problem(path: Path, algo: str, backend: str | None = None, polic
     trained = ckpt.stage_config.get("algo")
     if trained != algo:
         return f"checkpoint {str(path)!r} was trained with {trained}, this stage uses {algo}"
-    if backend is not None and _sac_backend(ckpt.stage_config) != backend:
-        return f"checkpoint {str(path)!r} was trained with sac on {_sac_backend(ckpt.stage_config)}, this stage uses sac.backend {backend}"
+    if backend is not None and sac_backend(ckpt.stage_config) != backend:
+        return f"checkpoint {str(path)!r} was trained with sac on {sac_backend(ckpt.stage_config)}, this stage uses sac.backend {backend}"
     mismatch = policy and policy_mismatch(ckpt.stage_config.get("policy") or {}, policy, algo)
     return f"policy: {mismatch} in the checkpoint {str(path)!r}, which it starts from: {WARM_START_NOTE}" if mismatch else None
 

@@ -8,6 +8,8 @@ import torch as th
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 
+from rs_panda_grasp.training.algorithms import is_sbx_model
+
 
 class TrainingDiverged(Exception):
     """The policy's weights went NaN during learning (one line, naming the stage folder and step)."""
@@ -16,7 +18,7 @@ class TrainingDiverged(Exception):
 def non_finite_parameters(model: BaseAlgorithm) -> list[str]:
     """Names of the policy's parameters (actor, critics, log_std, ...) holding NaN or inf, or a finite log_std
     whose std overflows to inf (torch then refuses the distribution as it refuses NaN); [] if none."""
-    if hasattr(model.policy, "actor_state"):  # SBX: flax parameter trees, no torch parameters
+    if is_sbx_model(model):  # SBX: flax parameter trees, no torch parameters
         from rs_panda_grasp.training.sac_sbx import non_finite_sbx_parameters
 
         return non_finite_sbx_parameters(model)

@@ -11,12 +11,12 @@ from stable_baselines3.common.save_util import load_from_zip_file, recursive_set
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
-from rs_panda_grasp.training.algorithms import activation_class, algorithm_class
+from rs_panda_grasp.training.algorithms import activation_class, algorithm_class, uses_sbx
 from rs_panda_grasp.training.checkpoints import ACTING_OVERRIDE, Checkpoint, CheckpointError
 from rs_panda_grasp.training.config import Stage
 from rs_panda_grasp.training.envs import configure_normalizer
 from rs_panda_grasp.training.policy import TanhGaussianActorCriticPolicy
-from rs_panda_grasp.training.sac_sbx import build_sbx_model, load_sbx, uses_sbx
+from rs_panda_grasp.training.sac_sbx import build_sbx_model, load_sbx
 from rs_panda_grasp.training.sections import squash_mode
 
 

@@ -50,7 +50,7 @@ from rs_panda_grasp.training.pretrain import (
     regress,
     set_obs_statistics,
 )
-from rs_panda_grasp.training.sac_sbx import is_sbx_model
+from rs_panda_grasp.training.algorithms import is_sbx_model
 from rs_panda_grasp.training.sections import PretrainSection
 
 #: The critic losses averaged into ``pretrain.json``'s ``value_loss``: the last this many updates.

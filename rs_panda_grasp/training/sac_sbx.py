@@ -37,8 +37,6 @@ import numpy as np
 import torch as th
 from torch import nn
 
-#: ``sac.backend`` values.
-BACKENDS = ("sb3", "sbx")
 INSTALL_HINT = "pip install -e '.[sbx]' (or: pip install sbx-rl)"
 #: One XLA CPU thread, like ``torch_threads: 1``.
 SINGLE_THREAD_XLA_FLAGS = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"
@@ -53,22 +51,6 @@ _ACTIVATIONS = {
 
 class SBXMissing(ImportError):
     """A stage or checkpoint wants the SBX backend and ``sbx-rl`` is not installed."""
-
-
-def backend_of(stage_config: Mapping[str, Any]) -> str:
-    """``"sbx"`` for a SAC stage config with ``sac.backend: sbx``, else ``"sb3"`` (older stage.yaml files too)."""
-    if stage_config.get("algo") != "sac":
-        return "sb3"
-    return str((stage_config.get("sac") or {}).get("backend", "sb3"))
-
-
-def uses_sbx(stage_config: Mapping[str, Any]) -> bool:
-    return backend_of(stage_config) == "sbx"
-
-
-def is_sbx_model(model: Any) -> bool:
-    """Whether ``model`` is an SBX algorithm (its policy holds flax train states, not torch parameters)."""
-    return hasattr(getattr(model, "policy", None), "actor_state")
 
 
 def sbx_available() -> bool:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rs_panda_grasp.training import checks as C
-from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS
+from rs_panda_grasp.training.algorithms import ACTIVATIONS, ALGORITHMS, DEFAULT_SAC_BACKEND, SAC_BACKENDS
 
 VEC_ENVS = ("dummy", "subproc")
 SELECTIONS = ("last", "best")
@@ -102,7 +102,7 @@ class SACSection:
     ent_coef: Any = option("auto", C.auto_or_positive, "entropy coefficient: auto, auto_<initial> or a number")
     target_entropy: Any = option(-8.0, C.auto_or_number, "target entropy (auto: -dim(A))")
     target_update_interval: int = option(1, C.integer(1), "updates between target updates")
-    backend: str = option("sb3", C.choice(("sb3", "sbx")), "sb3: stable-baselines3's SAC (torch); sbx: SBX's SAC (JAX, "
+    backend: str = option(DEFAULT_SAC_BACKEND, C.choice(SAC_BACKENDS), "sb3: stable-baselines3's SAC (torch); sbx: SBX's SAC (JAX, "
                           "1.6-2.9x SB3's training rate here, docs/speed.md; the sbx extra; see training/sac_sbx.py)")
 
 
