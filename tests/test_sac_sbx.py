@@ -191,3 +191,42 @@ def test_backends_do_not_mix_and_sbx_needs_target_interval_1(run, tmp_path):
         load_config(config_with(sac={"backend": "sbx", "target_update_interval": 2}))
     with pytest.raises(ConfigError, match="backend"):
         load_config(config_with(sac={"backend": "jax"}))
+
+
+def test_every_validated_activation_builds_on_both_backends():
+    """One table (training/algorithms.py) names each activation for torch and for flax: every name the
+    config accepts gives a torch module and a flax function, and the two compute the same function."""
+    import dataclasses
+
+    import jax.numpy as jnp
+    import torch as th
+
+    from rs_panda_grasp.training.algorithms import ACTIVATION_NAMES, ACTIVATIONS, activation_class, flax_activation
+    from rs_panda_grasp.training.sections import PolicySection
+
+    check = next(f for f in dataclasses.fields(PolicySection) if f.name == "activation").metadata["check"]
+    assert set(ACTIVATIONS) == set(ACTIVATION_NAMES)
+    assert check("no_such_activation") is not None
+    x = np.linspace(-3.0, 3.0, 13, dtype=np.float32)
+    for name in ACTIVATION_NAMES:
+        assert check(name) is None, name
+        module = activation_class(name)()
+        assert isinstance(module, th.nn.Module), name
+        with th.no_grad():
+            torch_y = module(th.from_numpy(x)).numpy()
+        flax_y = np.asarray(flax_activation(name)(jnp.asarray(x)))
+        np.testing.assert_allclose(flax_y, torch_y, rtol=1e-6, atol=1e-6, err_msg=name)
+
+
+def test_sac_backend_choices_and_rule_are_defined_once():
+    import dataclasses
+
+    from rs_panda_grasp.training.algorithms import SAC_BACKENDS, is_sbx_model, sac_backend, uses_sbx
+    from rs_panda_grasp.training.sections import SACSection
+
+    check = next(f for f in dataclasses.fields(SACSection) if f.name == "backend").metadata["check"]
+    assert all(check(b) is None for b in SAC_BACKENDS) and check("jax") is not None
+    assert sac_backend({"algo": "ppo"}) is None
+    assert sac_backend({"algo": "sac"}) == sac_backend({"algo": "sac", "sac": None}) == "sb3"  # stage.yaml from before the key
+    assert uses_sbx({"algo": "sac", "sac": {"backend": "sbx"}}) and not uses_sbx({"algo": "ppo", "sac": {"backend": "sbx"}})
+    assert not is_sbx_model(object())

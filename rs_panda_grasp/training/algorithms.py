@@ -1,7 +1,7 @@
 """The algorithms, SAC backends and activations a stage can name, defined once (names here, classes on demand).
 
 The classes are looked up lazily so that validating a config (``curriculum --check``) does not
-import torch and stable-baselines3.
+import torch and stable-baselines3 (nor flax for the SBX backend).
 """
 
 from __future__ import annotations
@@ -14,8 +14,15 @@ ALGORITHMS: dict[str, str] = {"ppo": "PPO", "sac": "SAC"}
 #: ``sac.backend`` values: sb3 (the default, stable-baselines3's torch SAC) and sbx (SBX's JAX SAC, training/sac_sbx.py).
 SAC_BACKENDS: tuple[str, ...] = ("sb3", "sbx")
 DEFAULT_SAC_BACKEND = "sb3"
-#: activation name -> torch.nn class name
-ACTIVATIONS: dict[str, str] = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}
+#: activation name -> (torch.nn class name, flax.linen function name); leaky_relu: both default to slope 0.01.
+ACTIVATION_NAMES: dict[str, tuple[str, str]] = {
+    "relu": ("ReLU", "relu"),
+    "tanh": ("Tanh", "tanh"),
+    "elu": ("ELU", "elu"),
+    "leaky_relu": ("LeakyReLU", "leaky_relu"),
+}
+#: activation name -> torch.nn class name (derived from ``ACTIVATION_NAMES``)
+ACTIVATIONS: dict[str, str] = {name: torch_name for name, (torch_name, _) in ACTIVATION_NAMES.items()}
 
 
 def algorithm_class(name: str) -> Any:
@@ -30,6 +37,13 @@ def activation_class(name: str) -> Any:
     from torch import nn
 
     return getattr(nn, ACTIVATIONS[name])
+
+
+def flax_activation(name: str) -> Any:
+    """The flax.linen function of an activation name (the SBX backend's networks)."""
+    import flax.linen as fnn
+
+    return getattr(fnn, ACTIVATION_NAMES[name][1])
 
 
 def sac_backend(stage_config: Mapping[str, Any]) -> str | None:

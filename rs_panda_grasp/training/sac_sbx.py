@@ -37,16 +37,11 @@ import numpy as np
 import torch as th
 from torch import nn
 
+from rs_panda_grasp.training.algorithms import activation_class, flax_activation
+
 INSTALL_HINT = "pip install -e '.[sbx]' (or: pip install sbx-rl)"
 #: One XLA CPU thread, like ``torch_threads: 1``.
 SINGLE_THREAD_XLA_FLAGS = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"
-#: activation name (PolicySection) -> (flax function name, torch module factory)
-_ACTIVATIONS = {
-    "relu": ("relu", nn.ReLU),
-    "tanh": ("tanh", nn.Tanh),
-    "elu": ("elu", nn.ELU),
-    "leaky_relu": ("leaky_relu", nn.LeakyReLU),  # both default to slope 0.01
-}
 
 
 class SBXMissing(ImportError):
@@ -81,15 +76,13 @@ def sbx_sac_class() -> type:
 
 def sbx_kwargs(stage: Any) -> dict[str, Any]:
     """``sbx.SAC`` constructor arguments of a stage (hyperparameters, networks, seed), as SB3's SAC gets them."""
-    import flax.linen as fnn
-
     cfg, pol = stage.config, stage.config["policy"]
     params = {k: v for k, v in stage.algo_params.items() if k not in ("backend", "target_update_interval")}
     interval = stage.algo_params.get("target_update_interval", 1)
     if interval != 1:
         raise ValueError(f"stage {stage.name!r}: sac.backend sbx updates the target networks every step; "
                          f"target_update_interval must be 1, not {interval}")
-    activation = getattr(fnn, _ACTIVATIONS[pol["activation"]][0])
+    activation = flax_activation(pol["activation"])
     policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
     return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, "seed": cfg["seed"], "verbose": 0, **params}
 
@@ -199,7 +192,7 @@ class SBXActorMean(nn.Module):
                 linear.bias.copy_(th.from_numpy(bias))
             layers.append(linear)
             if i < hidden:
-                layers.append(_ACTIVATIONS[activation][1]())
+                layers.append(activation_class(activation)())
         self.net = nn.Sequential(*layers)
 
     def forward(self, x: th.Tensor) -> th.Tensor:
