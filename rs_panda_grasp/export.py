@@ -32,12 +32,12 @@ from torch import nn
 
 from rs_panda_grasp.export_metadata import metadata
 from rs_panda_grasp.files import atomic_file, output_file, output_problem
-from rs_panda_grasp.tasks.state import OBJECT_QUAT, UPRIGHT_QUAT_XYZW, observes_object_orientation
+from rs_panda_grasp.tasks.state import OBJECT_QUAT, STATE_DIM, UPRIGHT_QUAT_XYZW, observes_object_orientation
 from rs_panda_grasp.training.algorithms import uses_sbx
 
 #: File formats by suffix.
 FORMATS = {".onnx": "onnx", ".pt": "torchscript"}
-#: Observation normalisation epsilon of SB3's VecNormalize.
+#: SB3's VecNormalize default epsilon, for a module built without the loaded normaliser's own.
 VECNORM_EPSILON = 1e-8
 USAGE_EXIT = 2
 
@@ -50,11 +50,11 @@ class DeployablePolicy(nn.Module):
     """Raw state -> normalised -> actor -> deterministic action in [-1, 1], as one torch module."""
 
     def __init__(self, actor: nn.Module, mean: np.ndarray, var: np.ndarray, clip_obs: float, squash: bool,
-                 sees_object_orientation: bool = True) -> None:
+                 sees_object_orientation: bool = True, epsilon: float = VECNORM_EPSILON) -> None:
         super().__init__()
         self.actor = actor
         self.register_buffer("obs_mean", th.as_tensor(mean, dtype=th.float32))
-        self.register_buffer("obs_std", th.as_tensor(np.sqrt(var + VECNORM_EPSILON), dtype=th.float32))
+        self.register_buffer("obs_std", th.as_tensor(np.sqrt(var + epsilon), dtype=th.float32))
         self.register_buffer("upright_quat", th.as_tensor(UPRIGHT_QUAT_XYZW, dtype=th.float32))
         self.clip_obs = float(clip_obs)
         self.squash = bool(squash)
@@ -131,7 +131,7 @@ def deployable(checkpoint: str | Path) -> tuple[DeployablePolicy, dict[str, Any]
         actor, squash = _PPOActorMean(model.policy), squash_mode(stage_config.get("policy") or {}) != "none"
     rms = vecnorm.obs_rms
     sees = observes_object_orientation(stage_config.get("env_options"))
-    module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash, sees).eval()
+    module = DeployablePolicy(actor, rms.mean, rms.var, vecnorm.clip_obs, squash, sees, float(vecnorm.epsilon)).eval()
     return module, metadata(ckpt.directory, stage_config, float(vecnorm.clip_obs))
 
 
@@ -147,7 +147,7 @@ def export(checkpoint: str | Path, output: str | Path) -> dict[str, Any]:
     module, meta = deployable(checkpoint)
     output.parent.mkdir(parents=True, exist_ok=True)  # as evaluate and video do; only once the checkpoint loaded
     meta["format"] = fmt
-    example = th.zeros(1, 46, dtype=th.float32)
+    example = th.zeros(1, STATE_DIM, dtype=th.float32)
 
     def write_model(tmp: Path) -> None:
         with th.no_grad():

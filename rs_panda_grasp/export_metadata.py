@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from rs_panda_grasp.franka import FRANKA_MAX_JOINT_TORQUE, FRANKA_MAX_TORQUE_RATE
-from rs_panda_grasp.tasks.state import STATE_DIM, STATE_LAYOUT, observes_object_orientation
+from rs_panda_grasp.tasks.state import ACTION_DIM, STATE_DIM, STATE_LAYOUT, observes_object_orientation
 
 #: Version 2 added frames, blocks, interface, limits, start, gripper, observation_errors and stop.
 FORMAT_VERSION = 2
@@ -61,7 +61,6 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
     """The JSON beside an exported policy, read from the stage's task built as it trained."""
     import rs_panda_grasp  # noqa: F401
     from rs_panda_grasp.gym_env import make_task, split_options
-    from rs_panda_grasp.tasks.base import PAPER_Q0
 
     env_name = stage_config.get("env", "PandaGraspCube")
     all_options = dict(stage_config.get("env_options") or {})
@@ -78,7 +77,7 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
         link7 = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "robot0_link7")
         grip = env._grip_site
         site_pos, site_quat, site_yaw = _pose_in(data.xpos[link7], data.xmat[link7], data.site_xpos[grip], data.site_xmat[grip])
-        q0 = list(env.initial_qpos.tolist() if hasattr(env, "initial_qpos") else PAPER_Q0)
+        q0 = env.initial_qpos.tolist()
         at_q0 = mujoco.MjData(model)
         at_q0.qpos[model.jnt_qposadr[arm_joints]] = q0
         mujoco.mj_forward(model, at_q0)
@@ -111,7 +110,7 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
                 "world": "z up, gravity -z; the table's top at table_top_z",
                 "robot_base_position_m": data.xpos[base].round(6).tolist(),
                 "robot_base_quaternion_xyzw": [*data.xquat[base][1:].round(6).tolist(), round(float(data.xquat[base][0]), 6)],
-                "table_top_z_m": float(np.asarray(getattr(env, "table_offset", (0, 0, np.nan)))[2]),
+                "table_top_z_m": float(env.table_top_z),
                 "grip_site_in_link7": {"position_m": site_pos, "quaternion_xyzw": site_quat, "yaw_about_z_deg": site_yaw},
                 "franka_hand_default_ee_in_link7": {"position_m": [0.0, 0.0, FRANKA_FLANGE_Z_M + FRANKA_HAND_TCP_Z_M],
                                                     "yaw_about_z_deg": FRANKA_HAND_TCP_YAW_DEG,
@@ -120,7 +119,7 @@ def metadata(source: Path, stage_config: dict[str, Any], clip_obs: float | None 
             },
             "output": {
                 "name": "action",
-                "shape": ["batch", 8],
+                "shape": ["batch", ACTION_DIM],
                 "range": [-1.0, 1.0],
                 "arm": "entries 0-6: reference joint velocities = action * max_joint_velocity (rad/s)",
                 "max_joint_velocity": law.max_joint_velocity.tolist(),
