@@ -81,10 +81,6 @@ def task_meter(name: str, mode: str = "gym", seed: int = 0) -> Callable[[int], f
     return lambda steps: _rate(step_dict, env.reset, steps)
 
 
-def bench_task(name: str, steps: int, mode: str = "gym", seed: int = 0) -> float:
-    return task_meter(name, mode, seed)(steps)
-
-
 def raw_meter(name: str = "PandaGraspCube") -> Callable[[int], float]:
     """The physics bound of a task's own compiled model: ``mj_step`` x substeps, no Python work."""
     import robosuite
@@ -104,10 +100,6 @@ def raw_meter(name: str = "PandaGraspCube") -> Callable[[int], float]:
         return steps / (time.perf_counter() - t0)
 
     return measure
-
-
-def bench_raw_mujoco(steps: int, name: str = "PandaGraspCube") -> float:
-    return raw_meter(name)(steps)
 
 
 def bench_stock_lift(steps: int, seed: int = 0) -> float:

@@ -76,10 +76,6 @@ class CommandMonitor:
         """Go on from ``other``'s last command (one stream watched in two parts: the episode, then its stop)."""
         self._v, self._a = other._v.copy(), other._a.copy()
 
-    @property
-    def last_command(self) -> np.ndarray:
-        return self._v
-
     def report(self) -> dict[str, Any]:
         lim = self.limits
         return {

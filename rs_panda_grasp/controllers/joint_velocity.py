@@ -26,7 +26,6 @@ Two entry points share one implementation (:class:`JointVelocityLaw`):
 from __future__ import annotations
 
 import copy
-import json
 import pathlib
 from collections.abc import Callable, Sequence
 
@@ -393,8 +392,3 @@ def paper_controller_config(
     arm["max_joint_velocity"] = [float(v) for v in _as_vector(max_joint_velocity, 7, "max_joint_velocity")]
     arm["friction_smoothing"] = float(friction_smoothing)
     return config
-
-
-def load_config_file() -> dict:
-    """The shipped JSON, as data."""
-    return json.loads(CONFIG_PATH.read_text())
