@@ -82,6 +82,11 @@ def joint_limit_proximity(q: np.ndarray, low: np.ndarray, high: np.ndarray, tole
     Against the range, tol = 15% gives every joint a band in proportion to its travel: 0.87 rad
     (joints 1, 3, 5, 7), 0.53 (joint 2), 0.45 (joint 4), 0.57 (joint 6). At the authors' q0,
     joint 4 sits 0.454 rad from its lower limit, just outside its band.
+
+    The reference form: the task's step flags joints in compiled code (``tasks/compiled.py``
+    ``reward_inputs``, band from :func:`joint_limit_band`) and evaluation uses :func:`inside_band`;
+    tests check that code against ``inside_band`` (tests/test_observation.py), ``inside_band``
+    against this (tests/test_rewards.py), and judge the task's starts by this (tests/test_evaluate.py).
     """
     return inside_band(q, low, high, joint_limit_band(low, high, tolerance))
 
@@ -102,12 +107,20 @@ def joint_limit_penalty(near_limit: np.ndarray) -> float:
 
 
 def mean_abs(x: np.ndarray) -> float:
-    """mean |x|, without np.mean's Python wrapper (it runs several times a step)."""
+    """mean |x|, without np.mean's Python wrapper.
+
+    The reference form: the task's step takes its means in compiled code (``tasks/compiled.py``
+    ``reward_inputs``), and tests/test_observation.py checks those against this.
+    """
     return float(np.add.reduce(np.abs(x))) / len(x)
 
 
 def smoothness_penalty(qacc: np.ndarray) -> float:
-    """p_sm = -tanh(mean |qddot|) over the arm joints (Eq. 6), qddot from MuJoCo's ``qacc``."""
+    """p_sm = -tanh(mean |qddot|) over the arm joints (Eq. 6), qddot from MuJoCo's ``qacc``.
+
+    The reference form: the task calls :func:`smoothness_penalty_of_mean` on its compiled mean, and
+    tests/test_rewards.py checks that path against this.
+    """
     return smoothness_penalty_of_mean(mean_abs(qacc))
 
 
@@ -199,7 +212,11 @@ class WeightedSum:
 
 
 def combine(terms: Mapping[str, float], weights: Mapping[str, float], phase: str) -> tuple[float, dict[str, float]]:
-    """Gate terms by phase and return (sum of weight * term, the gated terms)."""
+    """Gate terms by phase and return (sum of weight * term, the gated terms).
+
+    The reference form: the task's per-step path is :class:`WeightedSum`, which tests/test_rewards.py
+    checks against this for every phase and many weightings.
+    """
     gated: dict[str, float] = {}
     total = 0.0
     for name, value in terms.items():
