@@ -38,8 +38,9 @@ from typing import Any
 import numpy as np
 import torch as th
 
-from rs_panda_grasp.config import make_stage
-from rs_panda_grasp.train import build_model, make_env, make_vec_env
+from rs_panda_grasp.training.config import make_stage
+from rs_panda_grasp.training.envs import make_env, make_vec_env
+from rs_panda_grasp.training.models import build_model
 
 
 class Timer:
