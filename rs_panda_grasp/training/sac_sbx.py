@@ -37,38 +37,15 @@ import numpy as np
 import torch as th
 from torch import nn
 
-#: ``sac.backend`` values.
-BACKENDS = ("sb3", "sbx")
+from rs_panda_grasp.training.algorithms import activation_class, flax_activation
+
 INSTALL_HINT = "pip install -e '.[sbx]' (or: pip install sbx-rl)"
 #: One XLA CPU thread, like ``torch_threads: 1``.
 SINGLE_THREAD_XLA_FLAGS = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"
-#: activation name (PolicySection) -> (flax function name, torch module factory)
-_ACTIVATIONS = {
-    "relu": ("relu", nn.ReLU),
-    "tanh": ("tanh", nn.Tanh),
-    "elu": ("elu", nn.ELU),
-    "leaky_relu": ("leaky_relu", nn.LeakyReLU),  # both default to slope 0.01
-}
 
 
 class SBXMissing(ImportError):
     """A stage or checkpoint wants the SBX backend and ``sbx-rl`` is not installed."""
-
-
-def backend_of(stage_config: Mapping[str, Any]) -> str:
-    """``"sbx"`` for a SAC stage config with ``sac.backend: sbx``, else ``"sb3"`` (older stage.yaml files too)."""
-    if stage_config.get("algo") != "sac":
-        return "sb3"
-    return str((stage_config.get("sac") or {}).get("backend", "sb3"))
-
-
-def uses_sbx(stage_config: Mapping[str, Any]) -> bool:
-    return backend_of(stage_config) == "sbx"
-
-
-def is_sbx_model(model: Any) -> bool:
-    """Whether ``model`` is an SBX algorithm (its policy holds flax train states, not torch parameters)."""
-    return hasattr(getattr(model, "policy", None), "actor_state")
 
 
 def sbx_available() -> bool:
@@ -99,15 +76,13 @@ def sbx_sac_class() -> type:
 
 def sbx_kwargs(stage: Any) -> dict[str, Any]:
     """``sbx.SAC`` constructor arguments of a stage (hyperparameters, networks, seed), as SB3's SAC gets them."""
-    import flax.linen as fnn
-
     cfg, pol = stage.config, stage.config["policy"]
     params = {k: v for k, v in stage.algo_params.items() if k not in ("backend", "target_update_interval")}
     interval = stage.algo_params.get("target_update_interval", 1)
     if interval != 1:
         raise ValueError(f"stage {stage.name!r}: sac.backend sbx updates the target networks every step; "
                          f"target_update_interval must be 1, not {interval}")
-    activation = getattr(fnn, _ACTIVATIONS[pol["activation"]][0])
+    activation = flax_activation(pol["activation"])
     policy_kwargs = {"net_arch": {"pi": list(pol["pi"]), "qf": list(pol["qf"])}, "activation_fn": activation}
     return {"policy": "MlpPolicy", "policy_kwargs": policy_kwargs, "seed": cfg["seed"], "verbose": 0, **params}
 
@@ -217,7 +192,7 @@ class SBXActorMean(nn.Module):
                 linear.bias.copy_(th.from_numpy(bias))
             layers.append(linear)
             if i < hidden:
-                layers.append(_ACTIVATIONS[activation][1]())
+                layers.append(activation_class(activation)())
         self.net = nn.Sequential(*layers)
 
     def forward(self, x: th.Tensor) -> th.Tensor:
