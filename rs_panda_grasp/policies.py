@@ -263,27 +263,25 @@ def check_episode_counts(episodes: int, workers: int | None = None) -> None:
         raise ValueError(f"workers must be >= 1 (leave it out for min(2, cores)), got {workers}")
 
 
+def _whole_number(value: str, minimum: int, what: str) -> int:
+    try:
+        number = int(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{what} is a whole number >= {minimum}, got {value!r}") from None
+    if number < minimum:
+        raise argparse.ArgumentTypeError(f"{what} is a whole number >= {minimum}, got {number}")
+    return number
+
+
 def seed_argument(value: str) -> int:
     """argparse ``type`` of a seed: a whole number >= 0 (numpy's generators refuse negative seeds)."""
-    try:
-        seed = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {value!r}") from None
-    if seed < 0:
-        raise argparse.ArgumentTypeError(f"a seed is a whole number >= 0, got {seed}")
-    return seed
+    return _whole_number(value, 0, "a seed")
 
 
 def count_argument(value: str) -> int:
     """argparse ``type`` of a count (steps, repeats, envs, rollouts): a whole number >= 1, refused at parse time,
     since zero measures or runs nothing and would only fail (or print a meaningless 0) after the work before it."""
-    try:
-        count = int(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"a count is a whole number >= 1, got {value!r}") from None
-    if count < 1:
-        raise argparse.ArgumentTypeError(f"a count is a whole number >= 1, got {count}")
-    return count
+    return _whole_number(value, 1, "a count")
 
 
 def add_rollout_arguments(parser: Any, episodes: int, seed: int, json_output: bool = True) -> None:
