@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import torch as th
 import yaml
+from dagger_interrupt import stop_after_round
 
 from rs_panda_grasp.config import ConfigError, make_stage
 from rs_panda_grasp.curriculum import main as curriculum
@@ -410,9 +411,6 @@ def test_revisits_add_episodes_from_failed_starts_and_leave_the_fresh_episodes_a
         load_config(path, check_envs=False)
 
 
-class _StopAfter(Exception):
-    pass
-
 
 def _dagger_stage(workers: int):
     return make_stage(
@@ -441,14 +439,8 @@ def test_dagger_interrupted_after_a_round_resumes_to_the_same_policy(tmp_path, w
 
     whole = run(None, lambda _: None)
 
-    def stop_after_round_1(line):
-        if line.startswith("  pretrain round 1:"):
-            raise _StopAfter
-
     folder = tmp_path / "pretrain_rounds"
-    with pytest.raises(_StopAfter):
-        run(folder, stop_after_round_1)
-    assert [p.name for p in folder.iterdir()] == ["round_1"]  # the latest round only
+    assert stop_after_round(run, folder) == ["round_1"]  # the latest round only
     lines = []
     resumed = run(folder, lines.append)
     assert lines[0] == f"  pretrain: resuming after round 1 of 3 ({folder})"

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import torch as th
 import yaml
+from dagger_interrupt import stop_after_round
 
 from rs_panda_grasp.config import ConfigError, make_stage
 from rs_panda_grasp.curriculum import main as curriculum
@@ -166,9 +167,6 @@ def test_sac_pretraining_refuses_workers_and_a_buffer_too_small_and_ppo_refuses_
     assert recorded.algo == "sac" and recorded.section("pretrain").critic_updates == 20000
 
 
-class _StopAfter(Exception):
-    pass
-
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_sac_dagger_interrupted_after_a_round_resumes_to_the_same_actor_buffer_and_critics(tmp_path, backend):
@@ -190,14 +188,8 @@ def test_sac_dagger_interrupted_after_a_round_resumes_to_the_same_actor_buffer_a
 
     whole = run(None, lambda _: None)
 
-    def stop_after_round_1(line):
-        if line.startswith("  pretrain round 1:"):
-            raise _StopAfter
-
     folder = tmp_path / "pretrain_rounds"
-    with pytest.raises(_StopAfter):
-        run(folder, stop_after_round_1)
-    assert [p.name for p in folder.iterdir()] == ["round_1"]
+    assert stop_after_round(run, folder) == ["round_1"]
     lines = []
     resumed = run(folder, lines.append)
     assert lines[0] == f"  pretrain: resuming after round 1 of 3 ({folder})"
